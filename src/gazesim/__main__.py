@@ -1,0 +1,3 @@
+from gazesim.cli import main
+
+main()

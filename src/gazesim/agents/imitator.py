@@ -1,0 +1,204 @@
+"""The imitator: watches the demonstration, then reproduces it with its own strategy.
+
+While the demonstrator acts, the imitator only looks (its attention system follows the
+demonstrator's gaze where the condition gives it) and a :class:`~gazesim.agents.watching.Watcher`
+segments what it saw. When the cups have been put back on its side it first parses the scene
+for ``scan_s`` ("a desired attentional behavior, which allows the robot to parse all objects
+before activating its internal goal", seed 004 section 5), then pursues goals one after another.
+Each goal is chosen by the developmental stage (Greenfield et al. 1972, seed 004 section 2.3):
+
+- ``subassembly``: the recovered sequence, its objects found again through the categorical
+  memory (size criterion: structures moved as units);
+- ``pot``: several cups into one pot, the cups taken nearest-first so the hand never reaches
+  behind a nearer cup (contiguity criterion);
+- ``pairing``: a single cup into the nearest larger single cup (proximity criterion).
+
+A goal starts only once the imitator's own attention has selected its acting object.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gazesim.agents.demonstrator import Command, PlanExecutor, action, nearer_hand, plan_step
+from gazesim.agents.motor import MotorSchema
+from gazesim.agents.watching import Segment, Watcher, object_features
+from gazesim.scenarios.schema import Stage, TaskStep
+from gazesim.spaces import AgentSpaces
+
+__all__ = ["ImitatorPolicy"]
+
+
+class ImitatorPolicy:
+    """Scripted imitator (see module docstring).
+
+    Parameters
+    ----------
+    name, demonstrator
+        The agents' names.
+    spaces
+        The imitator's spaces.
+    stage
+        The developmental stage whose strategy it uses when it reproduces.
+    vigilance
+        The categorical memory's vigilance.
+    reproduce
+        False for an imitator that only watches (every imitator but the first).
+    control_period
+        Seconds per control tick.
+    """
+
+    def __init__(
+        self,
+        name: str,
+        demonstrator: str,
+        spaces: AgentSpaces,
+        *,
+        stage: Stage,
+        vigilance: float,
+        control_period: float,
+        table_half: tuple[float, float],
+        reproduce: bool = True,
+        scan_s: float = 1.0,
+        min_link_s: float = 0.2,
+        lead_s: float = 0.5,
+    ) -> None:
+        self.name, self.demonstrator, self.spaces = name, demonstrator, spaces
+        self.stage, self.vigilance, self.period = stage, vigilance, control_period
+        self.reproduce, self.scan_s, self.min_link_s = reproduce, scan_s, min_link_s
+        self.executor = PlanExecutor(name, spaces, table_half=table_half, lead_s=lead_s)
+        self.table_half = table_half
+        self.reset()
+
+    def reset(self, rng: np.random.Generator | None = None) -> None:
+        self.watcher: Watcher | None = None
+        self.t = 0.0
+        self.imitation_t: float | None = None
+        self.goals: list[tuple[str, str]] | None = None
+        self.current: tuple[str, str] | None = None
+        self.completed: list[tuple[str, str]] = []
+        self.recovered: list[Segment] = []
+        self.placed: set[str] = set()
+        self.idle_since: float | None = None
+
+    # watching --------------------------------------------------------------------------------
+
+    def act(self, obs: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]:
+        self.t = float(info["t"])
+        if self.watcher is None:
+            self.watcher = Watcher(self.spaces.stimuli, obs["kinds"], self.demonstrator, vigilance=self.vigilance)
+        part = int(obs["part"])
+        if part < 2:
+            self.watcher.observe(self.t, self.period, obs)
+            return action(self.spaces, table_half=self.table_half)
+        if not self.reproduce:
+            return action(self.spaces, table_half=self.table_half, finish=True)
+        return self._reproduce(obs, info)
+
+    # reproducing -----------------------------------------------------------------------------
+
+    def _reproduce(self, obs: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]:
+        if self.imitation_t is None:
+            self.imitation_t = self.t
+            self.recovered = self.watcher.recovered(self.min_link_s)
+        if self.t - self.imitation_t < self.scan_s:
+            return action(self.spaces, table_half=self.table_half)
+        if self.goals is None:
+            self.goals = self._plan_goals(obs)
+        if self.current is not None and not self.executor.done:
+            return self.executor.act(info)
+        if self.current is not None:
+            self.completed.append(self.current)
+            self.placed.add(self.current[0])
+            self.current = None
+        if not self.goals:
+            return self._finish(info)
+        acting, target = self.goals[0]
+        fixation = int(obs["fixation"]) - 1
+        if fixation < 0 or self.spaces.stimuli[fixation] != acting:  # attend first, then act
+            return action(self.spaces, look=acting, table_half=self.table_half)
+        self.goals.pop(0)
+        self.current = (acting, target)
+        hand = nearer_hand(obs, self.spaces, acting)
+        step = TaskStep(action="place-into", object=acting, target=target)
+        self.executor.start(plan_step(step, hand))
+        return self.executor.act(info)
+
+    def _finish(self, info: dict[str, Any]) -> dict[str, Any]:
+        self.idle_since = self.t if self.idle_since is None else self.idle_since
+        done = self.t - self.idle_since >= 0.5
+        return action(self.spaces, Command(MotorSchema.IDLE), table_half=self.table_half, finish=done)
+
+    def _cups(self, obs: dict[str, Any]) -> list[int]:
+        return [
+            i for i, s in enumerate(self.spaces.stimuli)
+            if int(obs["kinds"][i]) == 0 and s.startswith("cup") and obs["visible"][i]
+        ]
+
+    def _plan_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+        if self.stage is Stage.SUBASSEMBLY:
+            return self._goals_from_memory(obs)
+        if self.stage is Stage.POT:
+            return self._pot_goals(obs)
+        return self._pairing_goals(obs)
+
+    def _goals_from_memory(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+        """The recovered sequence, each category found again among the visible objects."""
+        memory = self.watcher.memory
+        by_category: dict[int, str] = {}
+        for i in self._cups(obs):
+            category = memory.classify(object_features(obs["colours"][i].astype(float), float(obs["sizes"][i])))
+            if category is not None:
+                by_category.setdefault(category, self.spaces.stimuli[i])
+        goals = []
+        for seg in self.recovered:
+            acting = by_category.get(seg.acting_category)
+            target = by_category.get(seg.target_category) if seg.target_category is not None else None
+            if acting and target and acting != target:
+                goals.append((acting, target))
+        return goals
+
+    def _pot_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+        """Contiguity: the largest cup is the pot; the others go in nearest-first."""
+        cups = self._cups(obs)
+        if len(cups) < 2:
+            return []
+        sizes, positions = obs["sizes"], obs["positions"]
+        pot = max(cups, key=lambda i: float(sizes[i]))
+        others = sorted((i for i in cups if i != pot), key=lambda i: float(np.linalg.norm(positions[i] - positions[pot])))
+        return [(self.spaces.stimuli[i], self.spaces.stimuli[pot]) for i in others]
+
+    def _pairing_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+        """Proximity: each free single cup into the nearest larger free single cup."""
+        sizes, positions = obs["sizes"], obs["positions"]
+        free = set(self._cups(obs))
+        goals = []
+        for i in sorted(free, key=lambda i: float(sizes[i])):
+            if i not in free:
+                continue
+            larger = [j for j in free if j != i and sizes[j] > sizes[i]]
+            if not larger:
+                continue
+            j = min(larger, key=lambda j: float(np.linalg.norm(positions[j] - positions[i])))
+            goals.append((self.spaces.stimuli[i], self.spaces.stimuli[j]))
+            free -= {i, j}
+        return goals
+
+    # for the summary -------------------------------------------------------------------------
+
+    def report(self) -> dict[str, Any]:
+        """What the imitator recovered and did, for ``summary.json``."""
+        segments = self.watcher.segments if self.watcher else []
+        return {
+            "stage": self.stage.value,
+            "segments": [
+                {"acting": s.acting, "structure": s.structure, "target": s.target, "grasp_t": round(s.grasp_t, 4),
+                 "release_t": round(s.release_t, 4), "link_strength_s": round(s.strength, 4)}
+                for s in segments
+            ],
+            "recovered_sequence": [[s.acting, s.target] for s in self.recovered],
+            "categories": len(self.watcher.memory) if self.watcher else 0,
+            "executed_goals": [list(g) for g in self.completed],
+        }

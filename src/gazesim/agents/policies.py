@@ -1,0 +1,38 @@
+"""The registry of scripted policies: what the runner plugs into the env for each agent."""
+
+from __future__ import annotations
+
+from typing import Any, Protocol
+
+import numpy as np
+
+from gazesim.agents.demonstrator import DemonstratorPolicy
+from gazesim.agents.imitator import ImitatorPolicy
+from gazesim.scenarios.schema import Role, Scenario
+
+__all__ = ["Policy", "make_policies"]
+
+
+class Policy(Protocol):
+    """What the runner needs of a policy: ``reset(rng)`` and ``act(observation, info)``."""
+
+    def reset(self, rng: np.random.Generator | None = None) -> None: ...
+
+    def act(self, observation: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]: ...
+
+
+def make_policies(scenario: Scenario, env: Any) -> dict[str, Policy]:
+    """One scripted policy per agent of the scenario, built on the env's spaces."""
+    table_half = scenario.world.table.half_extents
+    policies: dict[str, Policy] = {}
+    for name, spec in scenario.agents.items():
+        spaces = env.episode.spaces(name)
+        if spec.role is Role.DEMONSTRATOR:
+            policies[name] = DemonstratorPolicy(name, scenario.task.steps, spaces, table_half=table_half)
+        else:
+            policies[name] = ImitatorPolicy(
+                name, scenario.demonstrator, spaces, stage=spec.stage, vigilance=spec.vigilance,
+                control_period=scenario.control_period, table_half=table_half,
+                reproduce=name == scenario.imitators[0],
+            )
+    return policies

@@ -1,0 +1,142 @@
+"""Task programs: the demonstrator's steps, their progress in the world and the phase labels.
+
+A :class:`TaskProgram` does not act; it watches the world and says which step the
+demonstration is at and when a step is complete (dm_control's task hooks: ``reset``,
+``update``, ``phase``). The demonstrator's policy reads the current step from its observation
+and acts it out with motor schemas.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gazesim.scenarios.schema import TaskSpec, TaskStep
+
+__all__ = ["TaskProgram", "arrangement", "cup_number", "nested_in_order", "structure_of", "step_label"]
+
+_CUP = re.compile(r"^cup(\d+)$")
+
+
+def cup_number(stimulus_id: str) -> int | None:
+    """The size rank of a cup id (``cup3`` → 3), or None for anything else."""
+    match = _CUP.match(stimulus_id)
+    return int(match.group(1)) if match else None
+
+
+def structure_of(world, outer: str) -> list[str]:
+    """The cups nested inside ``outer`` (recursively), ``outer`` included, smallest first."""
+    cups = [o for o in world.object_ids if cup_number(o) is not None]
+    inside = [c for c in cups if c != outer and world.contains(outer, c)]
+    return sorted([outer, *inside], key=lambda c: cup_number(c) or 0)
+
+
+def _short(stimulus_id: str) -> str:
+    number = cup_number(stimulus_id)
+    return str(number) if number is not None else stimulus_id
+
+
+def step_label(step: TaskStep, structure: list[str] | None = None) -> str:
+    """A readable label: ``1→2``, ``(1,2)→3``, ``move block-red``, ``push ball``, ``say cup3``."""
+    if step.action == "place-into":
+        parts = structure or [step.object]
+        acting = ",".join(_short(p) for p in parts)
+        acting = f"({acting})" if len(parts) > 1 else acting
+        return f"{acting}→{_short(step.target or '')}"
+    return f"{step.action} {step.object}"
+
+
+@dataclass
+class TaskProgram:
+    """Progress of the demonstrator's task in the world.
+
+    Parameters
+    ----------
+    spec
+        The task from the scenario.
+    demonstrator
+        The demonstrator's name (its hands hold and release the objects).
+    """
+
+    spec: TaskSpec
+    demonstrator: str
+    index: int = 0
+    labels: list[str] = field(default_factory=list)
+    _moved_from: np.ndarray | None = None
+
+    def reset(self, world) -> None:
+        self.index = 0
+        self.labels = [step_label(s) for s in self.spec.steps]
+        self._begin(world)
+
+    @property
+    def steps(self) -> list[TaskStep]:
+        return self.spec.steps
+
+    @property
+    def done(self) -> bool:
+        return self.index >= len(self.spec.steps)
+
+    @property
+    def current(self) -> TaskStep | None:
+        return None if self.done else self.spec.steps[self.index]
+
+    def _begin(self, world) -> None:
+        step = self.current
+        if step is None:
+            return
+        self._moved_from = world.position(step.object).copy()
+        if step.action == "place-into":
+            self.labels[self.index] = step_label(step, structure_of(world, step.object))
+
+    def update(self, world, *, holding: set[str], said: set[str]) -> bool:
+        """Advance past the current step if the world shows it complete; True if it did."""
+        step = self.current
+        if step is None or not self._complete(world, step, holding, said):
+            return False
+        self.index += 1
+        self._begin(world)
+        return True
+
+    def _complete(self, world, step: TaskStep, holding: set[str], said: set[str]) -> bool:
+        if step.action == "say":
+            return step.object in said
+        if step.object in holding:
+            return False
+        if step.action == "place-into":
+            return world.contains(step.target, step.object)
+        if step.action == "move":
+            error = np.hypot(*(world.position(step.object)[:2] - np.asarray(step.to)))
+            return bool(error < 0.03)
+        # push / hit: the object has been displaced along the direction and has come to rest
+        shift = world.position(step.object)[:2] - self._moved_from[:2]
+        direction = np.asarray(step.direction) / np.hypot(*step.direction)
+        resting = np.linalg.norm(world.velocity(step.object)) < 0.01
+        return bool(float(shift @ direction) > 0.03 and resting)
+
+    def phase(self, schema_name: str) -> str:
+        """The phase label written into the timeline: ``"(1,2)→3: transport"``."""
+        if self.done:
+            return "done"
+        return f"{self.labels[self.index]}: {schema_name}"
+
+
+def arrangement(world) -> dict[str, str | None]:
+    """Each cup's immediate container (the smallest cup holding it), or None."""
+    cups = [o for o in world.object_ids if cup_number(o) is not None]
+    out: dict[str, str | None] = {}
+    for cup in cups:
+        holders = [c for c in cups if c != cup and world.contains(c, cup)]
+        out[cup] = min(holders, key=lambda c: cup_number(c) or 0) if holders else None
+    return out
+
+
+def nested_in_order(world) -> bool | None:
+    """Whether every cup k sits inside cup k+1 (centre inside its rim, below its rim height);
+    None when the world has fewer than two cups."""
+    cups = sorted((o for o in world.object_ids if cup_number(o) is not None), key=cup_number)
+    if len(cups) < 2:
+        return None
+    return all(world.contains(outer, inner) for inner, outer in zip(cups, cups[1:]))

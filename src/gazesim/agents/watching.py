@@ -1,0 +1,177 @@
+"""What the imitator learns while it watches: hand events, action segments, precedence links.
+
+Seed 004, section 5: by following the demonstrator's gaze the imitator "learns how to segment
+the sequence of behaviors" and "the amount of time spent in gazing each object or segment of
+behavior determines the strength of the precedence links created". Objects in the focus of
+attention activate nodes of a categorical layer with a vigilance parameter (section 2.2,
+:class:`gazesim.attention.art.FuzzyART`); segments are stored by category, not by identity, so
+the imitator can find the same kinds of objects again when the layout has changed.
+
+Everything here reads only what the imitator perceives: stimulus positions, sizes, colours and
+its own fixation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gazesim.attention.art import FuzzyART
+
+__all__ = ["HandEventDetector", "Segment", "Watcher", "object_features"]
+
+MOVING_SPEED = 0.04  # m/s: an object faster than this is moving
+RESTING_SPEED = 0.015  # m/s: slower than this, resting
+RESTING_S = 0.2  # s of rest that end a carry
+NEAR_HAND = 0.16  # m: a moving object this close to a demonstrator's hand is being carried
+SIZE_SCALE = 0.25  # m: sizes are divided by this for the categorical memory
+
+
+def object_features(colour: np.ndarray, size: float) -> np.ndarray:
+    """The categorical memory's input: RGB and scaled size, each in [0, 1]."""
+    return np.clip(np.append(colour, size / SIZE_SCALE), 0.0, 1.0)
+
+
+@dataclass
+class Segment:
+    """One demonstrated action: ``structure`` (smallest first, the grasped cup last) into
+    ``target``, with the imitator's gaze time on its objects (the precedence link strength)."""
+
+    acting: str
+    structure: list[str]
+    target: str | None
+    grasp_t: float
+    release_t: float
+    strength: float = 0.0
+    acting_category: int | None = None
+    target_category: int | None = None
+    landing: tuple[float, float] | None = None
+
+
+@dataclass
+class HandEventDetector:
+    """Grasp (a still object starts moving with a demonstrator's hand) and release (the carried
+    objects come to rest) events, from perceived positions alone."""
+
+    hand_indices: list[int]
+    object_indices: list[int]
+    carried: list[int] = field(default_factory=list)
+    resting_since: float | None = None
+    grasp_t: float = 0.0
+
+    def update(self, t: float, positions: np.ndarray, velocities: np.ndarray, visible: np.ndarray):
+        """Return ("grasp", indices) or ("release", indices) when one happens, else None."""
+        speed = np.linalg.norm(velocities, axis=1)
+        if not self.carried:
+            hands = positions[self.hand_indices]
+            moving = [
+                i for i in self.object_indices
+                if visible[i] and speed[i] > MOVING_SPEED
+                and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND
+            ]
+            if moving:
+                self.carried, self.resting_since, self.grasp_t = moving, None, t
+                return "grasp", moving
+            return None
+        now_moving = [i for i in self.object_indices if speed[i] > MOVING_SPEED and i not in self.carried]
+        hands = positions[self.hand_indices]
+        for i in now_moving:  # a structure lifting late joins the carry
+            if np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND:
+                self.carried.append(i)
+        if all(speed[i] < RESTING_SPEED for i in self.carried):
+            self.resting_since = t if self.resting_since is None else self.resting_since
+            if t - self.resting_since >= RESTING_S:
+                done, self.carried = self.carried, []
+                return "release", done
+        else:
+            self.resting_since = None
+        return None
+
+
+class Watcher:
+    """Segments a demonstration into actions and links them by the gaze they received.
+
+    Parameters
+    ----------
+    stimuli
+        The imitator's stimulus ids (fixed for the episode).
+    kinds
+        Their kinds (0 object, 1 hand, 2 agent).
+    demonstrator
+        The demonstrator's name (its hands are watched).
+    vigilance
+        The categorical memory's vigilance (seed 004, section 2.2).
+    """
+
+    def __init__(self, stimuli: tuple[str, ...], kinds: np.ndarray, demonstrator: str, *, vigilance: float) -> None:
+        self.stimuli = stimuli
+        hands = [i for i, s in enumerate(stimuli) if s.startswith(f"{demonstrator}.hand.")]
+        objects = [i for i, k in enumerate(kinds) if int(k) == 0]
+        self.detector = HandEventDetector(hands, objects)
+        self.memory = FuzzyART(4, vigilance=vigilance)
+        self.segments: list[Segment] = []
+        self.dwell: dict[str, float] = {}
+        self.ever_fixated: set[str] = set()
+        self._features: dict[str, np.ndarray] = {}
+
+    def observe(self, t: float, dt: float, obs: dict) -> None:
+        """Take one tick of observation (the imitator's own fixation included)."""
+        fixation = int(obs["fixation"]) - 1
+        if fixation >= 0:
+            fixated = self.stimuli[fixation]
+            self.dwell[fixated] = self.dwell.get(fixated, 0.0) + dt
+            if int(obs["kinds"][fixation]) == 0:
+                self.ever_fixated.add(fixated)
+                self.memory.learn(self._feature(obs, fixation))
+        event = self.detector.update(t, obs["positions"], obs["velocities"], obs["visible"].astype(bool))
+        if event is None:
+            return
+        kind, indices = event
+        if kind == "release":
+            self._close_segment(t, obs, indices)
+
+    def _feature(self, obs: dict, i: int) -> np.ndarray:
+        features = object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
+        self._features[self.stimuli[i]] = features
+        return features
+
+    def _close_segment(self, t: float, obs: dict, indices: list[int]) -> None:
+        sizes = obs["sizes"]
+        structure = sorted(indices, key=lambda i: float(sizes[i]))
+        acting = structure[-1]
+        target = self._receiver(obs, acting, set(indices))
+        names = [self.stimuli[i] for i in structure]
+        seg = Segment(
+            acting=self.stimuli[acting], structure=names,
+            target=self.stimuli[target] if target is not None else None,
+            grasp_t=self.detector.grasp_t, release_t=t,
+            landing=tuple(float(v) for v in obs["positions"][acting][:2]),
+        )
+        gazed = [seg.acting, *names[:-1]] + ([seg.target] if seg.target else [])
+        seg.strength = sum(self.dwell.get(s, 0.0) for s in set(gazed))
+        if seg.acting in self.ever_fixated:
+            seg.acting_category = self.memory.classify(self._feature(obs, acting))
+        if target is not None and seg.target in self.ever_fixated:
+            seg.target_category = self.memory.classify(self._feature(obs, target))
+        self.segments.append(seg)
+        self.dwell = {}
+
+    def _receiver(self, obs: dict, acting: int, carried: set[int]) -> int | None:
+        """The smallest larger object whose rim the acting object came to rest inside."""
+        positions, sizes = obs["positions"], obs["sizes"]
+        candidates = [
+            i for i in self.detector.object_indices
+            if i not in carried and sizes[i] > sizes[acting]
+            and np.hypot(*(positions[i][:2] - positions[acting][:2])) < 0.5 * sizes[i]
+        ]
+        return min(candidates, key=lambda i: float(sizes[i])) if candidates else None
+
+    def recovered(self, min_strength: float) -> list[Segment]:
+        """The segments whose precedence link is strong enough and whose objects were
+        categorised, in the order they were demonstrated."""
+        return [
+            s for s in self.segments
+            if s.strength >= min_strength and s.acting_category is not None
+            and (s.target is None or s.target_category is not None)
+        ]

@@ -1,0 +1,130 @@
+"""The task outcome and headline attention figures of a finished episode (``summary.json``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gazesim.agents.strategy import classify_strategy
+from gazesim.agents.tasks import arrangement, nested_in_order
+from gazesim.episode import Episode, Part
+
+__all__ = ["sequence_agreement", "summarise"]
+
+
+def _edit_distance(a: list, b: list) -> int:
+    """Levenshtein distance between two sequences (unit costs)."""
+    previous = list(range(len(b) + 1))
+    for i, x in enumerate(a, 1):
+        current = [i]
+        for j, y in enumerate(b, 1):
+            current.append(min(previous[j] + 1, current[j - 1] + 1, previous[j - 1] + (x != y)))
+        previous = current
+    return previous[-1]
+
+
+def sequence_agreement(recovered: list, demonstrated: list) -> float:
+    """1 − normalised edit distance between two action sequences (1 = identical).
+
+    Examples
+    --------
+    >>> sequence_agreement([("cup1", "cup2")], [("cup1", "cup2"), ("cup2", "cup3")])
+    0.5
+    """
+    longest = max(len(recovered), len(demonstrated))
+    if longest == 0:
+        return 1.0
+    return 1.0 - _edit_distance([tuple(x) for x in recovered], [tuple(x) for x in demonstrated]) / longest
+
+
+def _joint_attention(episode: Episode, imitator: str) -> float | None:
+    """Share of demonstration ticks on which the imitator attends the demonstrator's target."""
+    mine, theirs = {}, {}
+    for row in episode.rows:
+        step, agent, target, phase = row[4], row[6], row[7], row[9]
+        if phase in ("settle", "done") or phase.startswith("imitation:"):
+            continue
+        if agent == imitator:
+            mine[step] = target
+        elif agent == episode.demonstrator:
+            theirs[step] = target
+    steps = [s for s in mine if s in theirs]
+    if not steps:
+        return None
+    return float(np.mean([mine[s] == theirs[s] and mine[s] != "none" for s in steps]))
+
+
+def _dwell_top(episode: Episode, agent: str, n: int = 3) -> dict[str, float]:
+    targets = [row[7] for row in episode.rows if row[6] == agent]
+    if not targets:
+        return {}
+    ids, counts = np.unique(targets, return_counts=True)
+    order = np.argsort(-counts, kind="stable")[:n]
+    return {str(ids[i]): round(float(counts[i] / len(targets)), 4) for i in order}
+
+
+def summarise(episode: Episode, policies: dict[str, Any]) -> dict[str, Any]:
+    """Everything ``summary.json`` holds for one run."""
+    scenario = episode.scenario
+    demo_state = episode.agents[episode.demonstrator]
+    demonstrated = [[a["acting"], a["target"]] for a in demo_state.actions]
+    outcome: dict[str, Any] = {
+        "demonstration": {**episode.demonstration, "actions": demonstrated},
+        "imitated": episode.part is Part.IMITATION,
+    }
+    reproducer = episode.reproducer
+    if reproducer is not None:
+        state = episode.agents[reproducer]
+        report = policies[reproducer].report() if hasattr(policies[reproducer], "report") else {}
+        executed = [[a["acting"], a["target"]] for a in state.actions]
+        recovered = report.get("recovered_sequence", [])
+        outcome["imitation"] = {
+            **report,
+            "actions": [{**a, "structure": list(a["structure"])} for a in state.actions],
+            "n_actions": len(state.actions),
+            "failed_grasps": state.failed_grasps,
+            "strategy_shown": classify_strategy(state.actions),
+            "final_arrangement": arrangement(episode.world),
+            "nested_in_order": nested_in_order(episode.world),
+            "recovered_agreement": round(sequence_agreement(recovered, demonstrated), 4),
+            "executed_agreement": round(sequence_agreement(executed, demonstrated), 4),
+        }
+    attention: dict[str, Any] = {"dwell_top": {a: _dwell_top(episode, a) for a in episode.agents}}
+    for imitator in scenario.imitators:
+        attention.setdefault("joint_attention", {})[imitator] = _joint_attention(episode, imitator)
+    agents = {}
+    for name in episode.agents:
+        eye, forward = episode.world.humanoid(name).eye_pose()
+        agents[name] = {"eye": [round(float(v), 6) for v in eye], "yaw_deg": round(float(np.degrees(np.arctan2(forward[1], forward[0]))), 4)}
+    summary = {
+        "run_id": episode.run_id,
+        "scenario": scenario.name,
+        "condition": scenario.condition,
+        "seed": scenario.seed,
+        "task": scenario.task.kind.value,
+        "outcome": outcome,
+        "attention": attention,
+        "agents": agents,
+        "utterances": [[round(t, 4), who, obj] for t, who, obj in episode.utterances],
+        "simulated_s": round(episode.t, 6),
+    }
+    summary["headline"] = headline(summary)
+    return summary
+
+
+def headline(summary: dict[str, Any]) -> str:
+    """One line for the runner's table."""
+    outcome = summary["outcome"]
+    demo = outcome["demonstration"]
+    parts = [f"demo {'done' if demo.get('completed') else 'incomplete'}"]
+    if demo.get("nested_in_order") is not None:
+        parts[-1] += f" (nested: {'yes' if demo['nested_in_order'] else 'no'})"
+    imitation = outcome.get("imitation")
+    if imitation:
+        nested = imitation.get("nested_in_order")
+        parts.append(f"imitation {imitation['strategy_shown']}" + (f", nested: {'yes' if nested else 'no'}" if nested is not None else ""))
+    for name, share in summary["attention"].get("joint_attention", {}).items():
+        if share is not None:
+            parts.append(f"joint attention {name} {share:.0%}")
+    return "; ".join(parts)

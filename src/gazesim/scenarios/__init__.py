@@ -1,0 +1,20 @@
+"""Scenario files: the schema, the built-in scenarios, loading and resolving."""
+
+from gazesim.scenarios.loader import (
+    ScenarioError,
+    apply_overrides,
+    builtin_names,
+    describe_builtins,
+    load_scenario,
+    read_scenario,
+    resolve,
+    scenario_json_schema,
+    to_yaml,
+)
+from gazesim.scenarios.schema import AgentSpec, Role, Scenario, Stage, TaskKind, TaskSpec, TaskStep, Timing
+
+__all__ = [
+    "AgentSpec", "Role", "Scenario", "ScenarioError", "Stage", "TaskKind", "TaskSpec", "TaskStep",
+    "Timing", "apply_overrides", "builtin_names", "describe_builtins", "load_scenario",
+    "read_scenario", "resolve", "scenario_json_schema", "to_yaml",
+]

@@ -1,0 +1,208 @@
+"""Finding, reading, validating and resolving scenario files.
+
+Every user mistake becomes a :class:`ScenarioError` whose message names the file, the field path
+and what was expected; the CLI prints it and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from gazesim.scenarios.schema import Scenario
+
+__all__ = [
+    "ScenarioError",
+    "apply_overrides",
+    "builtin_names",
+    "describe_builtins",
+    "load_scenario",
+    "read_scenario",
+    "resolve",
+    "scenario_json_schema",
+    "to_yaml",
+]
+
+
+class ScenarioError(ValueError):
+    """A scenario file or name that cannot be used; the message says where and why."""
+
+
+def _builtin_dir() -> Any:
+    return resources.files("gazesim.scenarios") / "builtin"
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios shipped with gazesim, sorted."""
+    return sorted(p.name[:-5] for p in _builtin_dir().iterdir() if p.name.endswith(".yaml"))
+
+
+def describe_builtins() -> list[tuple[str, str]]:
+    """(name, one-line description) of each built-in scenario."""
+    out = []
+    for name in builtin_names():
+        scenario = load_scenario(name)
+        out.append((name, scenario.description.strip().splitlines()[0] if scenario.description else ""))
+    return out
+
+
+def _read_text(ref: str | Path) -> tuple[str, str]:
+    """Return (text, label used in messages) for a built-in name or a path."""
+    path = Path(ref)
+    if path.suffix in {".yaml", ".yml"} or path.exists() or "/" in str(ref):
+        if not path.exists():
+            raise ScenarioError(f"{path}: no such scenario file")
+        if path.is_dir():
+            raise ScenarioError(f"{path}: is a folder; give a scenario file (.yaml)")
+        return path.read_text(encoding="utf-8"), str(path)
+    names = builtin_names()
+    if str(ref) not in names:
+        hint = difflib.get_close_matches(str(ref), names, n=1)
+        did = f" Did you mean '{hint[0]}'?" if hint else ""
+        raise ScenarioError(
+            f"unknown scenario '{ref}'.{did} Known scenarios: {', '.join(names)} "
+            "(or give the path of a scenario file)"
+        )
+    return (_builtin_dir() / f"{ref}.yaml").read_text(encoding="utf-8"), f"{ref} (built-in)"
+
+
+def _parse_yaml(text: str, label: str) -> dict[str, Any]:
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ScenarioError(f"{label}: not valid YAML{where}: {problem}") from None
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{label}: expected a mapping of scenario fields at the top level")
+    return data
+
+
+def _allowed_keys(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
+    """Field names allowed at ``loc`` (for 'did you mean' hints); best effort."""
+    fields = model.model_fields
+    for part in loc[:-1]:
+        if isinstance(part, int) or part not in fields:
+            continue
+        annotation = fields[part].annotation
+        candidates = [annotation, *getattr(annotation, "__args__", ())]
+        sub = next((c for c in candidates if isinstance(c, type) and issubclass(c, BaseModel)), None)
+        if sub is None:
+            return []
+        fields = sub.model_fields
+    return list(fields)
+
+
+def _format_validation(exc: ValidationError, label: str, prefix: str = "") -> str:
+    lines = [f"{label}: invalid scenario"]
+    for err in exc.errors(include_url=False):
+        loc = tuple(err["loc"])
+        path = ".".join(str(p) for p in (prefix.split(".") if prefix else []) + list(loc)) or "(top)"
+        msg = err["msg"]
+        if err["type"] == "extra_forbidden":
+            allowed = _allowed_keys(Scenario, loc)
+            hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
+            msg = "unknown key" + (f" (did you mean '{hint[0]}'?)" if hint else "")
+            if allowed:
+                msg += f"; allowed here: {', '.join(allowed)}"
+        elif "input" in err and err["type"] not in {"missing", "value_error"}:
+            msg += f" (got {err['input']!r})"
+        lines.append(f"  {path}: {msg}")
+    return "\n".join(lines)
+
+
+def _validate(data: dict[str, Any], label: str, prefix: str = "") -> Scenario:
+    try:
+        return Scenario.model_validate(data)
+    except ValidationError as exc:
+        raise ScenarioError(_format_validation(exc, label, prefix)) from None
+
+
+def read_scenario(ref: str | Path) -> tuple[dict[str, Any], str]:
+    """Read a scenario's raw mapping and its label, without validating."""
+    text, label = _read_text(ref)
+    return _parse_yaml(text, label), label
+
+
+def load_scenario(ref: str | Path) -> Scenario:
+    """Load and validate a built-in scenario by name, or a scenario file by path.
+
+    Raises
+    ------
+    ScenarioError
+        Unknown name, unreadable YAML, or a field that fails validation (the message names
+        the file and the field path).
+    """
+    data, label = read_scenario(ref)
+    scenario = _validate(data, label)
+    for name in scenario.conditions:
+        _resolve_data(data, scenario, name, scenario.seeds[0], label)
+    return scenario
+
+
+def _deep_merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    out = copy.deepcopy(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _resolve_data(
+    data: dict[str, Any], scenario: Scenario, condition: str, seed: int, label: str
+) -> Scenario:
+    overrides = scenario.conditions[condition]
+    for key in ("conditions", "default_conditions", "seeds", "condition", "seed"):
+        if key in overrides:
+            raise ScenarioError(f"{label}: conditions.{condition}.{key}: a condition cannot set '{key}'")
+    # only the fields the file set: defaults (attention presets among them) are re-derived
+    base = scenario.model_dump(mode="json", exclude_unset=True)
+    merged = _deep_merge(base, overrides)
+    merged.update(
+        conditions={condition: {}},
+        default_conditions=[condition],
+        seeds=[seed],
+        condition=condition,
+        seed=seed,
+    )
+    return _validate(merged, label, prefix=f"conditions.{condition}")
+
+
+def resolve(scenario: Scenario, condition: str, seed: int, *, label: str = "scenario") -> Scenario:
+    """Apply one condition and one seed: the scenario a single run uses.
+
+    A resolved scenario keeps only its own condition (with its overrides already applied) and
+    its seed, so running it again reproduces the run.
+    """
+    if condition not in scenario.conditions:
+        raise ScenarioError(
+            f"{label}: unknown condition '{condition}' (known: {', '.join(scenario.conditions)})"
+        )
+    if scenario.condition == condition and scenario.seed == seed:
+        return scenario
+    return _resolve_data({}, scenario, condition, seed, label)
+
+
+def to_yaml(scenario: Scenario) -> str:
+    """The scenario as YAML, every default written out."""
+    return yaml.safe_dump(scenario.model_dump(mode="json"), sort_keys=False, allow_unicode=True)
+
+
+def scenario_json_schema() -> dict[str, Any]:
+    """The JSON schema of scenario files, for editors."""
+    return Scenario.model_json_schema()
+
+
+def apply_overrides(scenario: Scenario, overrides: dict[str, Any], *, label: str = "overrides") -> Scenario:
+    """Merge nested field overrides (as a condition would) into a scenario and validate."""
+    merged = _deep_merge(scenario.model_dump(mode="json", exclude_unset=True), overrides)
+    return _validate(merged, label)

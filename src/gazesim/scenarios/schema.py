@@ -1,0 +1,189 @@
+"""The scenario schema: what a scenario YAML file may say, validated by pydantic.
+
+A scenario names a world layout, the agents with their roles and attention settings, the task
+the demonstrator performs, the control rate and durations, named conditions (sets of overrides
+merged into the scenario) and the seeds to run. A *resolved* scenario is one condition and one
+seed applied: it is what a run folder's ``scenario.yaml`` holds, and running it again gives the
+same run.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from gazesim.attention import AttentionConfig
+from gazesim.world.config import WorldConfig, standard_scene
+
+__all__ = [
+    "AgentSpec",
+    "Role",
+    "Scenario",
+    "Stage",
+    "TaskKind",
+    "TaskSpec",
+    "TaskStep",
+    "Timing",
+]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Role(str, Enum):
+    """What an agent does in the scenario."""
+
+    DEMONSTRATOR = "demonstrator"
+    IMITATOR = "imitator"
+
+
+class Stage(str, Enum):
+    """Imitation strategies of Greenfield et al. (1972), seed 004 section 2.3."""
+
+    PAIRING = "pairing"  # one cup into another, proximity criterion
+    POT = "pot"  # several cups into one, contiguity criterion
+    SUBASSEMBLY = "subassembly"  # structures moved as units, size criterion
+
+
+class TaskKind(str, Enum):
+    """Registered task programs (see :mod:`gazesim.agents.tasks`)."""
+
+    SERIATION = "seriation"
+    TRANSLATION = "translation"
+    PUSH_HIT = "push-hit"
+    DESCRIBE = "describe"
+
+
+class TaskStep(_Strict):
+    """One step of the demonstrator's task program.
+
+    ``place-into``: grasp ``object`` (for a structure, its outer cup) and place it into
+    ``target``. ``move``: carry ``object`` to the table point ``to``. ``push`` / ``hit``: strike
+    ``object`` along ``direction``. ``say``: name ``object`` aloud (a verbal top-down cue).
+    """
+
+    action: Literal["place-into", "move", "push", "hit", "say"]
+    object: str = Field(min_length=1)
+    target: str | None = None
+    to: tuple[float, float] | None = None
+    direction: tuple[float, float] | None = None
+    utterance: str | None = None
+
+    @model_validator(mode="after")
+    def _arguments_fit_action(self) -> TaskStep:
+        needs = {"place-into": "target", "move": "to", "push": "direction", "hit": "direction"}
+        field = needs.get(self.action)
+        if field is not None and getattr(self, field) is None:
+            raise ValueError(f"a '{self.action}' step needs '{field}'")
+        if self.action == "place-into" and self.target == self.object:
+            raise ValueError(f"'{self.object}' cannot be placed into itself")
+        if self.direction is not None and self.direction == (0.0, 0.0):
+            raise ValueError("'direction' must not be zero")
+        return self
+
+
+class TaskSpec(_Strict):
+    """The demonstrator's task: a kind (for the registry) and its steps in order."""
+
+    kind: TaskKind = TaskKind.SERIATION
+    steps: list[TaskStep] = Field(min_length=1)
+
+
+class AgentSpec(_Strict):
+    """One agent: its role, its attention system and, for an imitator, its stage."""
+
+    role: Role
+    attention: AttentionConfig = Field(default_factory=AttentionConfig)
+    gaze_signal: bool = Field(
+        default=True, description="whether this agent sees where its partner looks"
+    )
+    stage: Stage = Stage.SUBASSEMBLY
+    vigilance: float = Field(
+        default=0.85, gt=0.0, le=1.0, description="categorical memory match threshold (ART)"
+    )
+    policy: Literal["scripted"] = "scripted"
+
+
+class Timing(_Strict):
+    """Durations of the episode's parts (the rates are the world's: ``world.physics_hz`` and
+    ``world.control_hz``)."""
+
+    demonstration_s: float = Field(default=40.0, gt=0.0, description="longest demonstration")
+    imitation_s: float = Field(default=40.0, ge=0.0, description="longest imitation (0: none)")
+    settle_s: float = Field(default=0.75, ge=0.0, description="pause between the parts")
+
+
+Overrides = dict[str, Any]
+
+
+class Scenario(_Strict):
+    """A scenario file, validated."""
+
+    name: str = Field(min_length=1, pattern=r"^[a-z0-9][a-z0-9-]*$")
+    description: str = ""
+    world: WorldConfig = Field(default_factory=standard_scene)
+    agents: dict[str, AgentSpec] = Field(min_length=1)
+    task: TaskSpec
+    timing: Timing = Field(default_factory=Timing)
+    conditions: dict[str, Overrides] = Field(default_factory=lambda: {"default": {}})
+    default_conditions: list[str] | None = None
+    layout_jitter_m: float = Field(
+        default=0.004, ge=0.0, le=0.02,
+        description="each seed shifts every object's starting place by up to this much (m)",
+    )
+    seeds: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1)] = [0]
+    condition: str | None = Field(
+        default=None, description="set in a resolved scenario: the condition applied"
+    )
+    seed: int | None = Field(default=None, ge=0, description="set in a resolved scenario")
+
+    @model_validator(mode="after")
+    def _consistent(self) -> Scenario:
+        humanoids = [h.name for h in self.world.humanoids]
+        for name in self.agents:
+            if name not in humanoids:
+                raise ValueError(
+                    f"agent '{name}' has no humanoid in world.humanoids (have {humanoids})"
+                )
+        roles = [a.role for a in self.agents.values()]
+        if roles.count(Role.DEMONSTRATOR) != 1:
+            raise ValueError("exactly one agent must have role 'demonstrator'")
+        for cond in self.default_conditions or []:
+            if cond not in self.conditions:
+                raise ValueError(
+                    f"default condition '{cond}' is not among the conditions "
+                    f"{sorted(self.conditions)}"
+                )
+        if 1000 % self.world.control_hz:
+            raise ValueError(
+                f"world.control_hz={self.world.control_hz} gives a control period that is not "
+                "a whole number of milliseconds (use e.g. 10, 20, 25, 40, 50 or 100)"
+            )
+        known = {f.id for f in self.world.footprints()}
+        for i, step in enumerate(self.task.steps):
+            for ref in (step.object, step.target):
+                if ref is not None and ref not in known:
+                    raise ValueError(
+                        f"task.steps.{i}: unknown object '{ref}' (known: {sorted(known)})"
+                    )
+        return self
+
+    @property
+    def demonstrator(self) -> str:
+        return next(n for n, a in self.agents.items() if a.role is Role.DEMONSTRATOR)
+
+    @property
+    def control_period(self) -> float:
+        """Seconds per control tick."""
+        return 1.0 / self.world.control_hz
+
+    @property
+    def imitators(self) -> list[str]:
+        return [n for n, a in self.agents.items() if a.role is Role.IMITATOR]
+
+    def condition_names(self) -> list[str]:
+        """The conditions run when none is asked for."""
+        return list(self.default_conditions or self.conditions)

@@ -1,0 +1,177 @@
+"""Scenario files: every kind of bad input gets an error naming the file, the field and why."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+import yaml
+
+from gazesim.scenarios import (
+    ScenarioError,
+    builtin_names,
+    load_scenario,
+    resolve,
+    scenario_json_schema,
+    to_yaml,
+)
+
+MINIMAL = """
+name: tiny
+agents:
+  demonstrator: {role: demonstrator}
+  imitator: {role: imitator}
+task:
+  steps:
+    - {action: place-into, object: cup1, target: cup2}
+conditions:
+  gaze: {}
+  no-gaze: {agents: {imitator: {gaze_signal: false}}}
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "scenario.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text), encoding="utf-8")
+    return path
+
+
+def with_change(change: dict) -> str:
+    data = yaml.safe_load(MINIMAL)
+
+    def merge(into: dict, new: dict) -> None:
+        for key, value in new.items():
+            if isinstance(value, dict) and isinstance(into.get(key), dict):
+                merge(into[key], value)
+            else:
+                into[key] = value
+
+    merge(data, change)
+    return yaml.safe_dump(data)
+
+
+def test_minimal_file_loads_with_the_standard_scene(tmp_path):
+    scenario = load_scenario(write(tmp_path, MINIMAL))
+    assert scenario.name == "tiny"
+    assert [c.id for c in scenario.world.cups] == ["cup1", "cup2", "cup3", "cup4", "cup5"]
+    assert scenario.demonstrator == "demonstrator"
+    assert scenario.imitators == ["imitator"]
+    assert scenario.condition_names() == ["gaze", "no-gaze"]
+
+
+def test_every_builtin_scenario_loads():
+    names = builtin_names()
+    assert "cup-seriation" in names
+    for name in names:
+        assert load_scenario(name).name == name
+
+
+BAD = [
+    pytest.param(
+        {"agents": {"imitator": {"role": "imitator", "stagee": "pot"}}},
+        ["agents.imitator.stagee", "unknown key", "did you mean 'stage'"],
+        id="misspelt-key",
+    ),
+    pytest.param({"colour_scheme": "dark"}, ["colour_scheme", "unknown key"], id="unknown-top-key"),
+    pytest.param(
+        {"timing": {"demonstration_s": "long"}},
+        ["timing.demonstration_s", "valid number", "'long'"],
+        id="wrong-type",
+    ),
+    pytest.param(
+        {"world": {"control_hz": 0}}, ["world.control_hz", "greater than or equal to 1"], id="zero-rate"
+    ),
+    pytest.param(
+        {"world": {"control_hz": 70}}, ["world", "multiple of control_hz"], id="rate-not-divisor"
+    ),
+    pytest.param(
+        {"world": {"cups": [{"id": "cup1", "radius": -0.03, "height": 0.05, "colour": [1, 0, 0], "position": [0, 0]}]}},
+        ["world.cups.0.radius", "greater than 0"],
+        id="negative-size",
+    ),
+    pytest.param(
+        {"world": {"cups": [
+            {"id": "cup1", "radius": 0.03, "height": 0.05, "colour": [1, 0, 0], "position": [0.9, 0.0]},
+            {"id": "cup2", "radius": 0.04, "height": 0.06, "colour": [0, 1, 0], "position": [0.0, 0.0]},
+        ]}},
+        ["cup1", "off the table"],
+        id="off-the-table",
+    ),
+    pytest.param(
+        {"world": {"cups": [
+            {"id": "cup1", "radius": 0.03, "height": 0.05, "colour": [1, 0, 0], "position": [0.0, 0.0]},
+            {"id": "cup2", "radius": 0.04, "height": 0.06, "colour": [0, 1, 0], "position": [0.02, 0.0]},
+        ]}},
+        ["cup1", "cup2", "overlap"],
+        id="objects-inside-each-other",
+    ),
+    pytest.param(
+        {"task": {"steps": [{"action": "place-into", "object": "cup9", "target": "cup2"}]}},
+        ["task.steps.0", "unknown object 'cup9'"],
+        id="unknown-object",
+    ),
+    pytest.param(
+        {"task": {"steps": [{"action": "move", "object": "cup1"}]}},
+        ["task.steps.0", "needs 'to'"],
+        id="step-missing-argument",
+    ),
+    pytest.param({"default_conditions": ["scan"]}, ["default condition 'scan'"], id="unknown-default-condition"),
+    pytest.param(
+        {"conditions": {"gaze": {"agents": {"imitator": {"gaze_signall": True}}}}},
+        ["conditions.gaze.agents.imitator.gaze_signall", "unknown key"],
+        id="bad-condition-override",
+    ),
+    pytest.param({"seeds": [-1]}, ["seeds.0", "greater than or equal to 0"], id="negative-seed"),
+]
+
+
+@pytest.mark.parametrize(("change", "expected"), BAD)
+def test_bad_input_names_file_field_and_reason(tmp_path, change, expected):
+    path = write(tmp_path, with_change(change), "bad.yaml")
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    message = str(err.value)
+    assert str(path) in message
+    for part in expected:
+        assert part in message, f"{part!r} not in:\n{message}"
+
+
+def test_unknown_scenario_name_lists_the_known_ones():
+    with pytest.raises(ScenarioError, match="unknown scenario 'cup-seriaton'") as err:
+        load_scenario("cup-seriaton")
+    assert "Did you mean 'cup-seriation'" in str(err.value)
+    assert "cup-seriation" in str(err.value).split("Known scenarios:")[1]
+
+
+def test_yaml_syntax_error_gives_line(tmp_path):
+    path = write(tmp_path, "name: x\nagents: [unclosed\n", "broken.yaml")
+    with pytest.raises(ScenarioError, match=r"broken.yaml: not valid YAML \(line \d+"):
+        load_scenario(path)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(ScenarioError, match="no such scenario file"):
+        load_scenario(tmp_path / "nope.yaml")
+
+
+def test_resolved_scenario_records_condition_and_seed_and_round_trips(tmp_path):
+    base = load_scenario(write(tmp_path, MINIMAL))
+    run = resolve(base, "no-gaze", 7)
+    assert run.condition == "no-gaze" and run.seed == 7
+    assert run.agents["imitator"].gaze_signal is False
+    assert run.condition_names() == ["no-gaze"] and run.seeds == [7]
+    again = load_scenario(write(tmp_path, to_yaml(run), "resolved.yaml"))
+    assert again == run
+    assert resolve(again, "no-gaze", 7) == run
+
+
+def test_unknown_condition(tmp_path):
+    base = load_scenario(write(tmp_path, MINIMAL))
+    with pytest.raises(ScenarioError, match="unknown condition 'scan'"):
+        resolve(base, "scan", 0)
+
+
+def test_json_schema_exports_the_fields():
+    schema = scenario_json_schema()
+    assert {"name", "agents", "task", "world", "conditions", "seeds"} <= set(schema["properties"])

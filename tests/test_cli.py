@@ -1,0 +1,136 @@
+"""The `gazesim` command as a user meets it: clear errors (exit 2, no traceback), real runs."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+
+from gazesim.runner import run_one
+from gazesim.scenarios import load_scenario, resolve
+
+SHORT_SCENARIO = """
+name: short-seriation
+description: two cups, one move, for the CLI tests
+world:
+  cups:
+    - {id: cup1, radius: 0.03, height: 0.055, colour: [0.85, 0.1, 0.75], position: [-0.1, 0.06]}
+    - {id: cup2, radius: 0.036, height: 0.065, colour: [0.1, 0.3, 0.95], position: [-0.1, -0.06]}
+  blocks: []
+  ball: null
+agents:
+  demonstrator: {role: demonstrator, gaze_signal: false, attention: {preset: demonstrator}}
+  imitator: {role: imitator, attention: {preset: gaze}}
+task:
+  steps:
+    - {action: place-into, object: cup1, target: cup2}
+timing: {demonstration_s: 8, settle_s: 0.5, imitation_s: 8}
+conditions:
+  gaze: {}
+  no-gaze: {agents: {imitator: {gaze_signal: false, attention: {preset: no-gaze}}}}
+seeds: [0]
+"""
+
+
+def gazesim(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "gazesim", *args], capture_output=True, text=True, cwd=cwd, timeout=600
+    )
+
+
+@pytest.fixture
+def short_file(tmp_path: Path) -> Path:
+    path = tmp_path / "short.yaml"
+    path.write_text(textwrap.dedent(SHORT_SCENARIO), encoding="utf-8")
+    return path
+
+
+def test_scenarios_lists_builtins():
+    result = gazesim("scenarios")
+    assert result.returncode == 0
+    assert "cup-seriation" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "expected"),
+    [
+        pytest.param(["run", "cup-seriaton"], "unknown scenario 'cup-seriaton'", id="unknown-name"),
+        pytest.param(["run", "missing.yaml"], "no such scenario file", id="missing-file"),
+        pytest.param(["run", "cup-seriation", "--condition", "fast"], "unknown condition 'fast'", id="unknown-condition"),
+        pytest.param(["report", "no/such/run"], "no such run folder", id="missing-run"),
+    ],
+)
+def test_user_mistakes_exit_2_without_traceback(tmp_path, args, expected):
+    result = gazesim(*args, cwd=tmp_path)
+    assert result.returncode == 2, result.stderr
+    assert expected in result.stderr
+    assert "Traceback" not in result.stderr + result.stdout
+
+
+def test_validate_reports_field_and_exit_status(tmp_path, short_file):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(short_file.read_text().replace("demonstration_s: 8", "demonstration_s: -8"))
+    result = gazesim("validate", str(bad))
+    assert result.returncode == 2
+    assert "timing.demonstration_s" in result.stderr and "greater than 0" in result.stderr
+    assert "Traceback" not in result.stderr
+    assert gazesim("validate", str(short_file)).returncode == 0
+
+
+def test_schema_command_writes_json(tmp_path):
+    out = tmp_path / "schema.json"
+    assert gazesim("schema", "--out", str(out)).returncode == 0
+    assert "properties" in json.loads(out.read_text())
+
+
+def test_run_writes_complete_folders_and_reruns_byte_for_byte(tmp_path, short_file):
+    result = gazesim("run", str(short_file), "--condition", "gaze", "--out", str(tmp_path / "runs"), "--no-report")
+    assert result.returncode == 0, result.stderr
+    run = tmp_path / "runs" / "short-seriation" / "gaze-s0"
+    for name in ("timeline.parquet", "fixations.parquet", "summary.json", "scenario.yaml"):
+        assert (run / name).is_file(), name
+    assert not list((tmp_path / "runs" / "short-seriation").glob(".*tmp"))
+    timeline = pq.read_table(run / "timeline.parquet").to_pandas()
+    assert set(timeline["agent"]) == {"demonstrator", "imitator"}
+    assert (timeline["target"] != "none").mean() > 0.9  # real attention chose real targets
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["condition"] == "gaze" and summary["seed"] == 0
+    assert "short-seriation" in result.stdout and "gaze" in result.stdout
+
+    again = tmp_path / "again"
+    rerun = gazesim("run", str(run / "scenario.yaml"), "--out", str(again), "--no-report")
+    assert rerun.returncode == 0, rerun.stderr
+    copy = again / "short-seriation" / "gaze-s0" / "timeline.parquet"
+    assert copy.read_bytes() == (run / "timeline.parquet").read_bytes()
+
+
+def test_interrupted_run_leaves_no_half_written_folder(tmp_path, short_file):
+    scenario = resolve(load_scenario(short_file), "gaze", 0)
+
+    def interrupt(tick, total):
+        if tick == 20:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_one(scenario, tmp_path, on_tick=interrupt, record=False)
+    assert not (tmp_path / "short-seriation" / "gaze-s0").exists()
+    assert not list((tmp_path / "short-seriation").glob(".*"))
+
+
+def test_failed_run_leaves_error_json(tmp_path, short_file):
+    scenario = resolve(load_scenario(short_file), "gaze", 0)
+
+    def explode(tick, total):
+        if tick == 5:
+            raise RuntimeError("simulated failure")
+
+    result = run_one(scenario, tmp_path, on_tick=explode, record=False)
+    assert not result.ok
+    folder = tmp_path / "short-seriation" / "gaze-s0"
+    assert sorted(p.name for p in folder.iterdir()) == ["error.json"]
+    assert json.loads((folder / "error.json").read_text())["message"] == "simulated failure"
