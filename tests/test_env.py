@@ -25,6 +25,9 @@ def test_parallel_api():
     parallel_api_test(short_parallel(), num_cycles=60)
 
 
+# api_test's advice (use one Box, not a Dict observation) comes as UserWarnings; Dict
+# observations are legitimate in PettingZoo, so the advice is not an error here.
+@pytest.mark.filterwarnings("ignore::UserWarning:pettingzoo.test.api_test")
 def test_aec_api():
     api_test(short_aec(), num_cycles=40)
 

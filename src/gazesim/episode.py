@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from gazesim.agents.motor import MotorController, MotorSchema
+from gazesim.agents.motor import MotorController, MotorSchema, MotorStatus
 from gazesim.agents.tasks import TaskProgram, arrangement, nested_in_order, structure_of
 from gazesim.attention import AttentionSystem, Fixation, Stimuli, TopDown
 from gazesim.scenarios import Role, Scenario
@@ -48,6 +48,8 @@ class AgentState:
     spaces: AgentSpaces
     partner: str | None
     gaze_signal: bool
+    own_hands: bool = False
+    status: Any = None
     percept: dict[str, np.ndarray] = field(default_factory=dict)
     fixation: Fixation | None = None
     cue: int | None = None
@@ -74,7 +76,8 @@ class Episode:
         self.agents: dict[str, AgentState] = {}
         for name, spec in scenario.agents.items():
             partner = self.demonstrator if spec.role is Role.IMITATOR else self.reproducer
-            ids = tuple(self.world.perceive(name)["ids"])
+            own_hands = spec.role is Role.DEMONSTRATOR  # it watches its own acting hand
+            ids = self.world.stimulus_ids(name, include_own_hands=own_hands)
             n_joints = len(self.world.humanoid(name).joint_state())
             self.agents[name] = AgentState(
                 attention=AttentionSystem(spec.attention),
@@ -82,6 +85,7 @@ class Episode:
                 spaces=build_spaces(ids, self.objects, n_joints, len(scenario.task.steps)),
                 partner=partner,
                 gaze_signal=spec.gaze_signal and partner is not None,
+                own_hands=own_hands,
             )
         self._base_layout = {o: self.world.position(o).copy() for o in self.objects}
         self._start_layout = dict(self._base_layout)
@@ -105,6 +109,7 @@ class Episode:
             state.attention = AttentionSystem(spec.attention, rng=np.random.default_rng(stream))
             state.motor = MotorController(self.world, name)
             state.fixation, state.cue, state.command = None, None, None
+            state.status = MotorStatus.DONE
             state.new_events, state.actions, state.failed_grasps = [], [], 0
             state.place_target, state.seen_events = None, 0
         self.task.reset(self.world)
@@ -148,8 +153,10 @@ class Episode:
             if action is not None:
                 self._apply(name, action)
         for name, state in self.agents.items():
-            status = state.motor.update(self.t)
-            self._collect_events(name, state, status)
+            before, state.status = state.status, state.motor.update(self.t)
+            if before is MotorStatus.RUNNING and state.status is MotorStatus.FAILED and state.motor.current[0] is MotorSchema.GRASP:
+                state.failed_grasps += 1
+            self._collect_events(state)
         self.world.step_physics(self.scenario.world.substeps)
         self.tick += 1
         self._advance_parts()
@@ -170,25 +177,33 @@ class Episode:
             schema, hand, target, point = command
             if schema is MotorSchema.PLACE_INTO:
                 state.place_target = target
-            state.motor.command(schema, hand=hand, target=target if target is not None else point)
+            if schema in (MotorSchema.PUSH, MotorSchema.HIT):
+                direction = np.array(point) if point is not None and np.hypot(*point) > 1e-6 else None
+                state.motor.command(schema, hand=hand, target=target, direction=direction)
+            else:
+                goal = target if target is not None else (np.array(point) if point is not None else None)
+                state.motor.command(schema, hand=hand, target=goal)
+            state.status = MotorStatus.RUNNING
 
     def _command(self, action: dict[str, Any]) -> tuple:
         schema = SCHEMAS[int(action.get("schema", 0))]
         hand = ("left", "right")[int(action.get("hand", 1))]
         target_index = int(action.get("target", 0))
         target = self.objects[target_index - 1] if target_index > 0 else None
-        point = None
-        if target is None and schema is not MotorSchema.IDLE:
-            point = self._table_point(np.asarray(action.get("point", (0.0, 0.0)), dtype=float))
+        unit = np.asarray(action.get("point", (0.0, 0.0)), dtype=float)
+        point: tuple[float, ...] | None = None
+        if schema in (MotorSchema.PUSH, MotorSchema.HIT):
+            point = (float(unit[0]), float(unit[1]))  # a direction
+        elif target is None and schema in (MotorSchema.TRANSPORT, MotorSchema.PLACE_INTO):
+            point = self._table_point(unit)
         return schema, hand, target, point
 
     def _table_point(self, unit_xy: np.ndarray) -> tuple[float, float, float]:
-        """A point in [-1, 1]² scaled to the table top, 5 cm above it."""
-        table = self.scenario.world.table
-        hx, hy = table.half_extents
-        return (float(unit_xy[0] * hx), float(unit_xy[1] * hy), table.height + 0.05)
+        """A point in [-1, 1]² scaled to the table top, on its surface."""
+        hx, hy = self.scenario.world.table.half_extents
+        return (float(unit_xy[0] * hx), float(unit_xy[1] * hy), float(self.world.table_top))
 
-    def _collect_events(self, name: str, state: AgentState, status: Any) -> None:
+    def _collect_events(self, state: AgentState) -> None:
         events = state.motor.events
         state.new_events = list(events[state.seen_events:])
         state.seen_events = len(events)
@@ -199,8 +214,6 @@ class Episode:
                 # the cup it was placed into (what the agent did), else where it came to lie
                 state.actions[-1]["target"] = state.place_target or self._container_of(obj)
                 state.place_target = None
-        if getattr(status, "name", "") == "FAILED" and state.motor.current[0] is MotorSchema.GRASP:
-            state.failed_grasps += 1
 
     def _container_of(self, obj: str) -> str | None:
         holders = [o for o in self.objects if o != obj and self.world.contains(o, obj)]
@@ -218,8 +231,8 @@ class Episode:
         timing = self.scenario.timing
         elapsed = self.t - self.part_started
         if self.part is Part.DEMONSTRATION:
-            said = {obj for _t, who, obj in self.utterances if who == self.demonstrator}
-            self.task.update(self.world, holding=self._holding(self.demonstrator), said=said)
+            said = {obj: t for t, who, obj in self.utterances if who == self.demonstrator}
+            self.task.update(self.world, holding=self._holding(self.demonstrator), said=said, t=self.t)
             if self.task.done or elapsed >= timing.demonstration_s:
                 self.demonstration = {
                     "completed": self.task.done,
@@ -254,7 +267,7 @@ class Episode:
             return self.task.phase(self.agents[self.demonstrator].motor.current[0].name.lower())
         if self.part is Part.SETTLING:
             return "settle"
-        schema, target = self.agents[self.reproducer].motor.current[:2]
+        schema, target = self.agents[self.reproducer].motor.current
         label = schema.name.lower() + (f" {target}" if isinstance(target, str) else "")
         return f"imitation: {label}"
 
@@ -279,7 +292,7 @@ class Episode:
         scenario = self.scenario
         fixations: dict[str, Fixation] = {}
         for name, state in self.agents.items():
-            percept = self.world.perceive(name)
+            percept = self.world.perceive(name, include_own_hands=state.own_hands)
             state.percept = percept
             stimuli = Stimuli(**{k: percept[k] for k in Stimuli.FIELDS})
             fix = state.attention.step(stimuli, self.t, top_down=self._top_down(name, state, stimuli.ids, stimuli.positions))
@@ -341,13 +354,21 @@ class Episode:
 
     def info(self, name: str) -> dict[str, Any]:
         state = self.agents[name]
-        schema, target, status = state.motor.current
+        schema, target = state.motor.current
+        ends_at = state.motor.ends_at
+        remaining = (ends_at - self.t) if ends_at is not None else state.motor.duration
+        status = state.status
         return {
             "t": self.t,
             "phase": self.phase(),
             "part": int(self.part),
             "fixation": state.fixation.target if state.fixation is not None else "none",
-            "motor": {"schema": schema.name.lower(), "target": target if isinstance(target, str) else None, "status": status.name.lower()},
+            "motor": {
+                "schema": schema.name.lower(),
+                "target": target if isinstance(target, str) else None,
+                "status": status.name.lower(),
+                "remaining": max(float(remaining), 0.0),
+            },
             "events": [(float(t), k, h, o) for t, k, h, o in state.new_events],
             "utterances": [(float(t), w, o) for t, w, o in self.utterances if self.t - t < 1.0 / self.hz + 1e-9],
         }

@@ -24,6 +24,7 @@ from gazesim.env import GazeSimEnv
 from gazesim.episode import TIMELINE_COLUMNS
 from gazesim.outcome import summarise
 from gazesim.scenarios import Scenario, to_yaml
+from gazesim.scene_log import SceneCapture
 
 __all__ = ["RunResult", "TIMELINE_SCHEMA", "FIXATION_SCHEMA", "run_folder_name", "run_one"]
 
@@ -129,7 +130,7 @@ def _simulate(env: GazeSimEnv, scenario: Scenario, folder: Path, on_tick, record
     observations, infos = env.reset(seed=scenario.seed)
     for name, policy in policies.items():
         policy.reset(env.episode.policy_rng(name))
-    recorder = _recorder(env, folder) if record else None
+    recorder = SceneCapture(env.episode) if record else None
     while env.agents:
         actions = {a: policies[a].act(observations[a], infos[a]) for a in env.agents}
         observations, _rewards, _terms, _truncs, infos = env.step(actions)
@@ -144,14 +145,8 @@ def _simulate(env: GazeSimEnv, scenario: Scenario, folder: Path, on_tick, record
     (folder / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True), encoding="utf-8")
     (folder / "scenario.yaml").write_text(to_yaml(scenario), encoding="utf-8")
     if recorder is not None:
-        recorder.write(folder / "recording.rrd")
+        recorder.write(folder / "recording.rrd", env.episode)
     return summary
-
-
-def _recorder(env: GazeSimEnv, folder: Path):
-    from gazesim.scene_log import SceneCapture
-
-    return SceneCapture(env.episode)
 
 
 def _replace(tmp: Path, final: Path, error: dict[str, Any] | None = None) -> None:

@@ -45,7 +45,10 @@ def action(
     """Encode a command, a look cue and an utterance as the env's action mapping."""
     command = command or Command(MotorSchema.IDLE)
     point = np.zeros(2, np.float32)
-    if command.point is not None:
+    if command.point is not None and command.schema in (MotorSchema.PUSH, MotorSchema.HIT):
+        direction = np.asarray(command.point, dtype=float)
+        point = (direction / max(float(np.abs(direction).max()), 1e-9)).astype(np.float32)
+    elif command.point is not None:
         point = np.clip(np.asarray(command.point) / np.asarray(table_half), -1, 1).astype(np.float32)
     return {
         "look": spaces.stimuli.index(look) + 1 if look in spaces.stimuli else 0,
@@ -73,6 +76,7 @@ def plan_step(step: TaskStep, hand: str) -> list[Command]:
             Command(MotorSchema.REACH, step.object, hand),
             Command(MotorSchema.GRASP, step.object, hand),
             Command(MotorSchema.TRANSPORT, None, hand, point=step.to),
+            Command(MotorSchema.PLACE_INTO, None, hand, point=step.to),
             Command(MotorSchema.RELEASE, None, hand),
         ]
     if step.action in ("push", "hit"):

@@ -28,7 +28,10 @@ from gazesim.agents.watching import Segment, Watcher, object_features
 from gazesim.scenarios.schema import Stage, TaskStep
 from gazesim.spaces import AgentSpaces
 
-__all__ = ["ImitatorPolicy"]
+__all__ = ["Goal", "ImitatorPolicy"]
+
+Goal = tuple[str, str | None, tuple[float, float] | None]
+"""(acting object, target cup or None, table point or None)."""
 
 
 class ImitatorPolicy:
@@ -76,9 +79,9 @@ class ImitatorPolicy:
         self.watcher: Watcher | None = None
         self.t = 0.0
         self.imitation_t: float | None = None
-        self.goals: list[tuple[str, str]] | None = None
-        self.current: tuple[str, str] | None = None
-        self.completed: list[tuple[str, str]] = []
+        self.goals: list[Goal] | None = None
+        self.current: Goal | None = None
+        self.completed: list[Goal] = []
         self.recovered: list[Segment] = []
         self.placed: set[str] = set()
         self.idle_since: float | None = None
@@ -115,14 +118,17 @@ class ImitatorPolicy:
             self.current = None
         if not self.goals:
             return self._finish(info)
-        acting, target = self.goals[0]
+        acting, target, point = self.goals[0]
         fixation = int(obs["fixation"]) - 1
         if fixation < 0 or self.spaces.stimuli[fixation] != acting:  # attend first, then act
             return action(self.spaces, look=acting, table_half=self.table_half)
         self.goals.pop(0)
-        self.current = (acting, target)
+        self.current = (acting, target, point)
         hand = nearer_hand(obs, self.spaces, acting)
-        step = TaskStep(action="place-into", object=acting, target=target)
+        if target is not None:
+            step = TaskStep(action="place-into", object=acting, target=target)
+        else:
+            step = TaskStep(action="move", object=acting, to=point)
         self.executor.start(plan_step(step, hand))
         return self.executor.act(info)
 
@@ -131,36 +137,43 @@ class ImitatorPolicy:
         done = self.t - self.idle_since >= 0.5
         return action(self.spaces, Command(MotorSchema.IDLE), table_half=self.table_half, finish=done)
 
+    def _objects(self, obs: dict[str, Any]) -> list[int]:
+        return [i for i in range(len(self.spaces.stimuli)) if int(obs["kinds"][i]) == 0 and obs["visible"][i]]
+
     def _cups(self, obs: dict[str, Any]) -> list[int]:
         return [
             i for i, s in enumerate(self.spaces.stimuli)
             if int(obs["kinds"][i]) == 0 and s.startswith("cup") and obs["visible"][i]
         ]
 
-    def _plan_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
-        if self.stage is Stage.SUBASSEMBLY:
+    def _plan_goals(self, obs: dict[str, Any]) -> list[Goal]:
+        if any(seg.target is None for seg in self.recovered) or self.stage is Stage.SUBASSEMBLY:
             return self._goals_from_memory(obs)
         if self.stage is Stage.POT:
             return self._pot_goals(obs)
         return self._pairing_goals(obs)
 
-    def _goals_from_memory(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
-        """The recovered sequence, each category found again among the visible objects."""
+    def _goals_from_memory(self, obs: dict[str, Any]) -> list[Goal]:
+        """The recovered sequence, each category found again among the visible objects; an
+        object that was carried to a place goes to the mirrored place."""
         memory = self.watcher.memory
         by_category: dict[int, str] = {}
-        for i in self._cups(obs):
+        for i in self._objects(obs):
             category = memory.classify(object_features(obs["colours"][i].astype(float), float(obs["sizes"][i])))
             if category is not None:
                 by_category.setdefault(category, self.spaces.stimuli[i])
         goals = []
         for seg in self.recovered:
             acting = by_category.get(seg.acting_category)
+            if seg.target is None and acting and seg.landing is not None:
+                goals.append((acting, None, (-seg.landing[0], seg.landing[1])))
+                continue
             target = by_category.get(seg.target_category) if seg.target_category is not None else None
             if acting and target and acting != target:
-                goals.append((acting, target))
+                goals.append((acting, target, None))
         return goals
 
-    def _pot_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+    def _pot_goals(self, obs: dict[str, Any]) -> list[Goal]:
         """Contiguity: the largest cup is the pot; the others go in nearest-first."""
         cups = self._cups(obs)
         if len(cups) < 2:
@@ -168,9 +181,9 @@ class ImitatorPolicy:
         sizes, positions = obs["sizes"], obs["positions"]
         pot = max(cups, key=lambda i: float(sizes[i]))
         others = sorted((i for i in cups if i != pot), key=lambda i: float(np.linalg.norm(positions[i] - positions[pot])))
-        return [(self.spaces.stimuli[i], self.spaces.stimuli[pot]) for i in others]
+        return [(self.spaces.stimuli[i], self.spaces.stimuli[pot], None) for i in others]
 
-    def _pairing_goals(self, obs: dict[str, Any]) -> list[tuple[str, str]]:
+    def _pairing_goals(self, obs: dict[str, Any]) -> list[Goal]:
         """Proximity: each free single cup into the nearest larger free single cup."""
         sizes, positions = obs["sizes"], obs["positions"]
         free = set(self._cups(obs))
@@ -182,7 +195,7 @@ class ImitatorPolicy:
             if not larger:
                 continue
             j = min(larger, key=lambda j: float(np.linalg.norm(positions[j] - positions[i])))
-            goals.append((self.spaces.stimuli[i], self.spaces.stimuli[j]))
+            goals.append((self.spaces.stimuli[i], self.spaces.stimuli[j], None))
             free -= {i, j}
         return goals
 
@@ -200,5 +213,5 @@ class ImitatorPolicy:
             ],
             "recovered_sequence": [[s.acting, s.target] for s in self.recovered],
             "categories": len(self.watcher.memory) if self.watcher else 0,
-            "executed_goals": [list(g) for g in self.completed],
+            "executed_goals": [[a, t] if t is not None else [a, list(p)] for a, t, p in self.completed],
         }

@@ -17,6 +17,7 @@ from gazesim.scenarios.schema import TaskSpec, TaskStep
 
 __all__ = ["TaskProgram", "arrangement", "cup_number", "nested_in_order", "structure_of", "step_label"]
 
+SAY_S = 2.0  # s a 'say' step lasts from its utterance
 _CUP = re.compile(r"^cup(\d+)$")
 
 
@@ -91,18 +92,18 @@ class TaskProgram:
         if step.action == "place-into":
             self.labels[self.index] = step_label(step, structure_of(world, step.object))
 
-    def update(self, world, *, holding: set[str], said: set[str]) -> bool:
+    def update(self, world, *, holding: set[str], said: dict[str, float], t: float) -> bool:
         """Advance past the current step if the world shows it complete; True if it did."""
         step = self.current
-        if step is None or not self._complete(world, step, holding, said):
+        if step is None or not self._complete(world, step, holding, said, t):
             return False
         self.index += 1
         self._begin(world)
         return True
 
-    def _complete(self, world, step: TaskStep, holding: set[str], said: set[str]) -> bool:
-        if step.action == "say":
-            return step.object in said
+    def _complete(self, world, step: TaskStep, holding: set[str], said: dict[str, float], t: float) -> bool:
+        if step.action == "say":  # the demonstrator dwells on what it names
+            return step.object in said and t - said[step.object] >= SAY_S
         if step.object in holding:
             return False
         if step.action == "place-into":

@@ -25,6 +25,7 @@ MOVING_SPEED = 0.04  # m/s: an object faster than this is moving
 RESTING_SPEED = 0.015  # m/s: slower than this, resting
 RESTING_S = 0.2  # s of rest that end a carry
 NEAR_HAND = 0.16  # m: a moving object this close to a demonstrator's hand is being carried
+JOIN_S = 0.5  # s after a grasp in which objects moving with the hand join the carry
 SIZE_SCALE = 0.25  # m: sizes are divided by this for the categorical memory
 
 
@@ -76,8 +77,8 @@ class HandEventDetector:
             return None
         now_moving = [i for i in self.object_indices if speed[i] > MOVING_SPEED and i not in self.carried]
         hands = positions[self.hand_indices]
-        for i in now_moving:  # a structure lifting late joins the carry
-            if np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND:
+        for i in now_moving:  # a structure lifted with the grasped cup joins the carry
+            if t - self.grasp_t <= JOIN_S and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND:
                 self.carried.append(i)
         if all(speed[i] < RESTING_SPEED for i in self.carried):
             self.resting_since = t if self.resting_since is None else self.resting_since

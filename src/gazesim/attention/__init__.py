@@ -1,0 +1,33 @@
+"""gazesim.attention: object-level saliency, ordering constraints, WTA and inhibition of return.
+
+The attention model of seed 004 (section 3) with the object-based IOR of seed 001: contrast
+units (eq. 1-3), the saliency unit (eq. 4), winner-take-all (eq. 5), the inhibitory unit
+(eq. 6), and the weights solved from the five ordering constraints of section 3.2. Pure numpy
+and scipy; imports nothing else from gazesim. See ``docs/attention.md``.
+"""
+
+from gazesim.attention.config import (
+    PRESETS, AttentionConfig, ConstraintGains, FeatureGains, PresetName, SceneRanges,
+)
+from gazesim.attention.features import (
+    FEATURES, SPEED_SCALE, colour_contrast, feature_matrix, motion_contrast, sigmoid, skin_flag,
+    target_colour_distance,
+)
+from gazesim.attention.inhibition import (
+    ObjectIOR, inhibition_decay, inhibition_rise, shunt_time, update_inhibition,
+)
+from gazesim.attention.ranges import FeatureRanges
+from gazesim.attention.saliency import saliency
+from gazesim.attention.selection import winner_take_all
+from gazesim.attention.stimuli import CONTEXT_POINTS, Stimuli, StimulusKind, TopDown
+from gazesim.attention.system import AttentionSystem, Fixation
+from gazesim.attention.weights import CONSTRAINTS, ConstraintConflict, Weights, constraint_rows, solve_weights
+
+__all__ = [
+    "AttentionConfig", "AttentionSystem", "CONSTRAINTS", "CONTEXT_POINTS", "ConstraintConflict",
+    "ConstraintGains", "FEATURES", "FeatureGains", "FeatureRanges", "Fixation", "ObjectIOR",
+    "PRESETS", "PresetName", "SPEED_SCALE", "SceneRanges", "Stimuli", "StimulusKind", "TopDown",
+    "Weights", "colour_contrast", "constraint_rows", "feature_matrix", "inhibition_decay",
+    "inhibition_rise", "motion_contrast", "saliency", "shunt_time", "sigmoid",
+    "skin_flag", "solve_weights", "target_colour_distance", "update_inhibition", "winner_take_all",
+]

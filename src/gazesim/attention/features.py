@@ -1,0 +1,201 @@
+"""Object-level features: the contrast units of seed 004 eq. 1-3 and the top-down units of eq. 4.
+
+Every contrast unit goes through the sigmoid F(x) = 1 / (1 + e^-x) ("used for all units",
+seed 004, eq. 3), so a unit with no contrast reads F(0) = 0.5, not 0; the weight solver states
+its feature ranges in these post-sigmoid terms. Top-down units read 1 on their stimulus and 0
+elsewhere (seed 004, below eq. 4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.special import expit
+
+from gazesim.attention._checks import as_float_array, check_positive, check_shape
+from gazesim.attention.stimuli import CONTEXT_POINTS, Stimuli, StimulusKind, TopDown
+
+__all__ = [
+    "FEATURES", "SPEED_SCALE", "colour_contrast", "feature_matrix", "motion_contrast", "sigmoid",
+    "skin_flag", "target_colour_distance",
+]
+
+FEATURES = ("colour", "motion", "skin", "gaze", "target_colour", "verbal", "task")
+"""Column order of :func:`feature_matrix` and of a weight vector."""
+
+SPEED_SCALE = 0.03
+"""m/s of speed difference that make one unit of input to the motion contrast's sigmoid."""
+
+MAX_COLOUR_DISTANCE = float(np.sqrt(3.0))
+F0, F1 = float(expit(0.0)), float(expit(1.0))
+
+
+def sigmoid(x: ArrayLike) -> np.ndarray:
+    """The output function of every unit, F(x) = 1 / (1 + e^-x) (seed 004, eq. 3)."""
+    return expit(np.asarray(x, dtype=np.float64))
+
+
+def _visible_mask(visible, n: int) -> np.ndarray:
+    mask = np.asarray(visible)
+    check_shape("visible", mask, (n,))
+    if mask.dtype != np.bool_:
+        raise ValueError(f"visible: expected a bool array, got dtype {mask.dtype}")
+    return mask
+
+
+def colour_contrast(colours: ArrayLike, context_colours: ArrayLike, visible: ArrayLike) -> np.ndarray:
+    """Colour contrast of each stimulus against its context (seed 004, eq. 1-3).
+
+    The reading at the stimulus (eq. 1) and the mean of its N = 6 context readings (eq. 2)
+    are RGB vectors, both 0 when the stimulus is not visible; the unit outputs the sigmoid of
+    their Euclidean distance (eq. 3).
+
+    Parameters
+    ----------
+    colours : (n, 3) array in [0, 1]
+    context_colours : (n, 6, 3) array in [0, 1]
+    visible : (n,) bool array
+
+    Returns
+    -------
+    (n,) array in [0.5, F(sqrt(3))] = [0.5, 0.8497]; 0.5 for invisible stimuli.
+
+    Examples
+    --------
+    >>> colour_contrast([[1, 0, 0]], [[[1, 0, 0]] * 6], [True])
+    array([0.5])
+    """
+    c = as_float_array("colours", colours)
+    check_shape("colours", c, (None, 3))
+    ctx = as_float_array("context_colours", context_colours)
+    check_shape("context_colours", ctx, (len(c), CONTEXT_POINTS, 3))
+    return _colour_contrast(c, ctx, _visible_mask(visible, len(c)))
+
+
+def _colour_contrast(c: np.ndarray, ctx: np.ndarray, visible: np.ndarray) -> np.ndarray:
+    diff = c - np.add.reduce(ctx, axis=1) * (1.0 / ctx.shape[1])  # eq. 2, the mean of N readings
+    distance = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    return expit(distance * visible)
+
+
+def motion_contrast(
+    velocities: ArrayLike, visible: ArrayLike, *, speed_scale: float = SPEED_SCALE
+) -> np.ndarray:
+    """Motion contrast: how much faster a stimulus moves than the others (seed 004, eq. 3).
+
+    The context of stimulus i is the mean speed of the other visible stimuli ("the speeds of
+    all objects in the visual image"); the unit outputs F(max(0, s_i - mean_j s_j) /
+    speed_scale). The contrast is one-sided (rectified) where eq. 3 takes a distance: with a
+    distance, a static cup would gain motion contrast from the demonstrator's moving hand and,
+    with two movers, tie them, and no weights could satisfy "any moving object beats any
+    static object" (seed 004, section 3.2). Invisible stimuli read speed 0 (eq. 1) and are
+    left out of the others' context.
+
+    Parameters
+    ----------
+    velocities : (n, 3) array, m/s
+    visible : (n,) bool array
+    speed_scale : float > 0, m/s
+        The speed difference that gives one unit of sigmoid input.
+
+    Returns
+    -------
+    (n,) array in [0.5, 1]; exactly 0.5 in a static scene.
+
+    Examples
+    --------
+    >>> motion_contrast([[0.3, 0, 0], [0, 0, 0], [0, 0, 0]], [True, True, True]).round(3)
+    array([1. , 0.5, 0.5])
+    """
+    v = as_float_array("velocities", velocities)
+    check_shape("velocities", v, (None, 3))
+    scale = check_positive("speed_scale", speed_scale)
+    return _motion_contrast(v, _visible_mask(visible, len(v)), scale)
+
+
+def _motion_contrast(v: np.ndarray, visible: np.ndarray, scale: float) -> np.ndarray:
+    speed = np.sqrt(np.einsum("ij,ij->i", v, v))
+    speed *= visible  # eq. 1: an invisible stimulus reads 0 (and its contrast is then <= 0)
+    others = max(int(np.count_nonzero(visible)) - 1, 1)
+    # s_i - (sum_j s_j - s_i) / others: the excess over the others' mean speed (eq. 2)
+    contrast = speed * (1.0 + 1.0 / others) - float(np.add.reduce(speed)) / others
+    return expit(np.maximum(contrast, 0.0) * (1.0 / scale))
+
+
+def skin_flag(kinds: ArrayLike, *, visible: ArrayLike | None = None) -> np.ndarray:
+    """The skin-colour unit: F(1) for a visible hand, F(0) for anything else (seed 004, eq. 4).
+
+    Parameters
+    ----------
+    kinds : (n,) int array of :class:`StimulusKind`
+    visible : (n,) bool array, optional (default: all visible)
+
+    Returns
+    -------
+    (n,) array with values F(0) = 0.5 and F(1) = 0.7311.
+    """
+    k = np.asarray(kinds)
+    check_shape("kinds", k, (None,))
+    hands = k == StimulusKind.HAND
+    if visible is not None:
+        hands &= _visible_mask(visible, len(k))
+    return np.where(hands, F1, F0)
+
+
+def target_colour_distance(
+    colours: ArrayLike, target_colour: ArrayLike, *, visible: ArrayLike | None = None
+) -> np.ndarray:
+    """Distance between each stimulus colour and a target colour (seed 001, "S_top-down").
+
+    Seed 001 biases the saliency map by the distance between a blob's mean colour and the
+    target's; here a stimulus's colour is its reading (0 when invisible, seed 004 eq. 1).
+
+    Returns
+    -------
+    (n,) array of Euclidean RGB distances in [0, sqrt(3)].
+    """
+    c = as_float_array("colours", colours)
+    check_shape("colours", c, (None, 3))
+    target = as_float_array("target_colour", target_colour)
+    check_shape("target_colour", target, (3,))
+    if visible is not None:
+        c = c * _visible_mask(visible, len(c))[:, None]
+    return np.sqrt(((c - target) ** 2).sum(axis=1))
+
+
+def feature_matrix(
+    stimuli: Stimuli, top_down: TopDown | None = None, *, speed_scale: float = SPEED_SCALE
+) -> np.ndarray:
+    """All units of eq. 4 for every stimulus, columns in :data:`FEATURES` order.
+
+    Columns: colour, motion and skin contrast units (eq. 1-3); gaze following, target colour
+    (1 - distance / sqrt(3), 0 when invisible or no target), verbal cue and task cues
+    (top-down units, 1 on the cued stimulus).
+
+    Returns
+    -------
+    (n, 7) float array.
+    """
+    check_positive("speed_scale", speed_scale)
+    n = len(stimuli)
+    x = np.zeros((n, len(FEATURES)))
+    vis = stimuli.visible
+    x[:, 0] = _colour_contrast(stimuli.colours, stimuli.context_colours, vis)
+    x[:, 1] = _motion_contrast(stimuli.velocities, vis, speed_scale)
+    x[:, 2] = skin_flag(stimuli.kinds, visible=vis)
+    if top_down is not None:
+        top_down.check(n)
+        _top_down_columns(x, stimuli, top_down)
+    return x
+
+
+def _top_down_columns(x: np.ndarray, stimuli: Stimuli, top_down: TopDown) -> None:
+    if top_down.gaze_index is not None:
+        x[top_down.gaze_index, 3] = 1.0
+    if top_down.target_colour is not None:
+        d = target_colour_distance(stimuli.colours, top_down.target_colour, visible=stimuli.visible)
+        x[:, 4] = (1.0 - d / MAX_COLOUR_DISTANCE) * stimuli.visible
+    if top_down.named_index is not None:
+        x[top_down.named_index, 5] = 1.0
+    if top_down.task_indices:
+        x[list(top_down.task_indices), 6] = 1.0

@@ -1,0 +1,224 @@
+"""Inhibition of return: the inhibitory unit of seed 004 eq. 6 and the object-based IOR of 001.
+
+Eq. 6, as read in DESIGN.md (the OCR garbles it): while unit i wins,
+
+    V_I(t) = (exp(t / f(V_SA) - a) - b) * V_SA,
+
+t the time since it began to win. "Starts at 0" gives b = e^-a; the curve reaches V_SA (and
+shunts the saliency unit) at t* = f(V_SA) (a + ln(1 + e^-a)). We take
+f(V) = hold_time_s * V / (a + ln(1 + e^-a)), so that t* = hold_time_s * V_SA: a unit of
+saliency V is held for hold_time_s * V seconds, and a more salient winner holds longer
+("the larger the value of the saliency winner unit, the longer it will stay active"). Past t*
+the inhibition stays at V_SA, its maximum. Once the unit loses, V_I <- tau V_I per step with
+tau = 2^(-dt / half_life_s), so the decay per second does not depend on the control rate.
+A unit that wins again with inhibition I0 left climbs the same curve from I0 to V_SA
+(see :func:`inhibition_rise`).
+"""
+
+from __future__ import annotations
+
+import math
+import numpy as np
+from numpy.typing import ArrayLike
+
+from gazesim.attention._checks import as_float_array, check_non_negative, check_positive, check_shape
+
+__all__ = [
+    "ObjectIOR", "inhibition_decay", "inhibition_rise", "shunt_time", "update_inhibition",
+]
+
+
+def _peak(a: float) -> float:
+    """x* = a + ln(1 + e^-a): where exp(x - a) - e^-a reaches 1."""
+    return a + math.log1p(math.exp(-a))
+
+
+def _rise_args(saliency: ArrayLike, hold_time_s: float, a: float) -> tuple[np.ndarray, float, float]:
+    v = as_float_array("saliency", saliency)
+    if v.size and (v.min() < 0.0 or v.max() > 1.0):
+        raise ValueError("saliency: expected values in [0, 1] (outputs of eq. 4)")
+    return v, check_positive("hold_time_s", hold_time_s), check_positive("a", a)
+
+
+def shunt_time(saliency: ArrayLike, *, hold_time_s: float) -> np.ndarray:
+    """t*, the time a winner of saliency V_SA takes to be shunted: hold_time_s * V_SA (eq. 6)."""
+    v = as_float_array("saliency", saliency)
+    return check_positive("hold_time_s", hold_time_s) * v
+
+
+def inhibition_rise(
+    elapsed: ArrayLike, saliency: ArrayLike, *, onset: ArrayLike = 0.0, hold_time_s: float, a: float
+) -> np.ndarray:
+    """The inhibition of a winning unit after ``elapsed`` seconds of winning (seed 004, eq. 6).
+
+    V_I = I0 + (V - I0) * min(exp(t / f(V) - a) - e^-a, 1),  f(V) = hold_time_s V / (a + ln(1 +
+    e^-a)): I0 at t = 0, V at t* = hold_time_s * V, and V after. With I0 = 0 this is eq. 6; a
+    unit that wins again before its inhibition has decayed starts the curve from the
+    inhibition it has left (``onset``) instead of jumping back to 0, and is held for t* again.
+
+    Parameters
+    ----------
+    elapsed : array >= 0, s
+    saliency : array in [0, 1], V_SA (broadcast with ``elapsed``)
+    onset : array >= 0, I0
+        The unit's inhibition when it began to win.
+    hold_time_s : float > 0
+    a : float > 0
+        Shape: larger a keeps the inhibition low for longer, then rises more steeply.
+
+    Examples
+    --------
+    A winner of saliency 0.5 with hold_time_s = 1 is shunted at t* = 0.5 s:
+
+    >>> inhibition_rise([0.0, 0.25, 0.4, 0.5, 0.6], 0.5, hold_time_s=1.0, a=3.0).round(3)
+    array([0.   , 0.089, 0.26 , 0.5  , 0.5  ])
+    """
+    t = as_float_array("elapsed", elapsed)
+    if t.size and t.min() < 0.0:
+        raise ValueError("elapsed: expected times >= 0")
+    v, hold, a = _rise_args(saliency, hold_time_s, a)
+    i0 = as_float_array("onset", onset)
+    if i0.size and i0.min() < 0.0:
+        raise ValueError("onset: expected inhibition values >= 0")
+    x = np.divide(t * _peak(a), hold * v, out=np.full(np.broadcast(t, v).shape, np.inf), where=v > 0)
+    rise = np.where(x >= _peak(a), 1.0, np.exp(np.minimum(x, _peak(a)) - a) - math.exp(-a))
+    return i0 + (v - i0) * rise
+
+
+def inhibition_decay(inhibition: ArrayLike, dt: float, *, half_life_s: float) -> np.ndarray:
+    """V_I <- tau V_I with tau = 2^(-dt / half_life_s): the losers' branch of eq. 6.
+
+    Examples
+    --------
+    >>> inhibition_decay([0.8, 0.0], 0.5, half_life_s=0.5)
+    array([0.4, 0. ])
+    """
+    inh = as_float_array("inhibition", inhibition)
+    if inh.size and inh.min() < 0.0:
+        raise ValueError("inhibition: expected values >= 0")
+    dt = check_non_negative("dt", dt)
+    return inh * 2.0 ** (-dt / check_positive("half_life_s", half_life_s))
+
+
+def update_inhibition(
+    inhibition: ArrayLike, saliency: ArrayLike, winner: int, elapsed: float, dt: float, *,
+    onset: float = 0.0, hold_time_s: float, a: float, half_life_s: float,
+) -> np.ndarray:
+    """One step of eq. 6 for all units: the winner rises along the curve, the others decay.
+
+    Parameters
+    ----------
+    inhibition : (n,) array >= 0
+        V_I at the previous step.
+    saliency : (n,) array in [0, 1]
+        V_SA at this step.
+    winner : int
+        The index of the winning unit (-1: none).
+    elapsed : float >= 0
+        The time the winner has been winning, including this step (s).
+    dt : float >= 0
+        The time since the previous step (s).
+    onset : float >= 0
+        The winner's inhibition when it began to win.
+
+    Returns
+    -------
+    (n,) array, a new array (the input is not changed).
+    """
+    inh = as_float_array("inhibition", inhibition)
+    check_shape("inhibition", inh, (None,))
+    v = as_float_array("saliency", saliency)
+    check_shape("saliency", v, (len(inh),))
+    if not -1 <= winner < len(inh):
+        raise ValueError(f"winner={winner}: out of range for {len(inh)} units")
+    out = inhibition_decay(inh, dt, half_life_s=half_life_s)
+    if winner >= 0:
+        out[winner] = inhibition_rise(elapsed, v[winner], onset=onset, hold_time_s=hold_time_s, a=a)
+    return out
+
+
+class ObjectIOR:
+    """Object-based inhibition of return (seed 001, "(2) IOR").
+
+    A first-in first-out list of the last ``capacity`` (5 in 001, after Wolfe 2003) fixated
+    stimuli with the colour and position they had when last fixated. 001 inhibits a stimulus
+    only while it "presents the same colour that is stored in the list; in case the object
+    moves or its colour changes, it becomes available for fixation".
+
+    How it gates eq. 6 (our choice; 001 has no eq. 6 and 004 no list): the list *releases*
+    inhibition. When a listed stimulus is seen with a colour farther than
+    ``colour_tolerance`` (RGB distance) from its record, or farther than
+    ``move_tolerance_m`` from its recorded position, its record is dropped and its eq. 6
+    inhibition is reset to 0. A stimulus that merely falls off the end of the list keeps its
+    decaying eq. 6 memory: with seven stimuli and five records, releasing those too would let
+    the oldest record always out-compete the least salient object, which then would never be
+    visited (against DESIGN.md behaviours 3 and 4).
+    """
+
+    def __init__(self, capacity: int = 5, *, colour_tolerance: float = 0.05,
+                 move_tolerance_m: float = 0.1) -> None:
+        if isinstance(capacity, bool) or not isinstance(capacity, (int, np.integer)) or capacity < 0:
+            raise ValueError(f"capacity={capacity!r}: expected an int >= 0")
+        self.capacity = int(capacity)
+        self.colour_tolerance = check_non_negative("colour_tolerance", colour_tolerance)
+        self.move_tolerance_m = check_positive("move_tolerance_m", move_tolerance_m)
+        self.clear()
+
+    def __len__(self) -> int:
+        return len(self._ids)
+
+    def __contains__(self, sid: object) -> bool:
+        return sid in self._ids
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        """The listed stimuli, oldest first."""
+        return tuple(self._ids)
+
+    def clear(self) -> None:
+        """Forget every record."""
+        self._ids: list[str] = []
+        self._colours = np.zeros((0, 3))
+        self._positions = np.zeros((0, 3))
+
+    def record(self, sid: str, colour: np.ndarray, position: np.ndarray) -> None:
+        """Note that ``sid`` is fixated now: refresh its record and move it to the newest end."""
+        if self.capacity == 0:
+            return
+        if self._ids and self._ids[-1] == sid:  # the focus held: refresh in place
+            self._colours[-1], self._positions[-1] = colour, position
+            return
+        keep = [i for i, s in enumerate(self._ids) if s != sid]
+        keep = keep[len(keep) - self.capacity + 1:] if len(keep) >= self.capacity else keep
+        self._ids = [self._ids[i] for i in keep] + [sid]
+        self._colours = np.vstack([self._colours[keep], colour])
+        self._positions = np.vstack([self._positions[keep], position])
+
+    def released(
+        self, index: dict[str, int], colours: np.ndarray, positions: np.ndarray, visible: np.ndarray,
+        *, skip: str | None = None,
+    ) -> list[int]:
+        """Indices of listed stimuli whose colour changed or which moved; their records go.
+
+        ``index`` maps the present stimuli's ids to their rows in ``colours``, ``positions``
+        and ``visible``; listed stimuli that are absent or not visible (whose readings say
+        nothing) are kept for when they are seen again, and so is ``skip`` (the stimulus
+        being fixated, whose record is refreshed at every tick).
+        """
+        out, drop = [], []
+        tol_c, tol_p = self.colour_tolerance ** 2, self.move_tolerance_m ** 2
+        for k, sid in enumerate(self._ids):
+            i = index.get(sid)
+            if i is None or sid == skip or not visible[i]:
+                continue
+            dc = colours[i] - self._colours[k]
+            dp = positions[i] - self._positions[k]
+            if dc @ dc > tol_c or dp @ dp > tol_p:
+                out.append(i)
+                drop.append(k)
+        if drop:
+            keep = np.ones(len(self._ids), bool)
+            keep[drop] = False
+            self._ids = [s for s, kept in zip(self._ids, keep) if kept]
+            self._colours, self._positions = self._colours[keep], self._positions[keep]
+        return out

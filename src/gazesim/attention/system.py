@@ -1,0 +1,259 @@
+"""One agent's attention: features, saliency, winner-take-all and inhibition, tick by tick.
+
+Per tick (time t, dt since the previous tick):
+
+1. The drive of each stimulus, sum_j w_j V_j (seed 004 eq. 4 without inhibition), from the
+   contrast units (eq. 1-3) and the top-down units.
+2. Object-based IOR (seed 001) releases listed stimuli whose colour changed or which moved.
+3. Saliency V_SA = F(drive - g V_I) with the previous tick's V_I (V_SA and V_I depend on each
+   other; the lag of one tick breaks the loop). While the winner's inhibitory unit is still
+   charging (t < t*), eq. 4 sees no inhibition for it: its rising inhibition acts when it
+   reaches V_SA and shunts the unit, at t* (within the tick that crosses t*). So a winner
+   holds the focus for t* = hold_time_s * V_SA unless another stimulus becomes more salient
+   than it (a hand starts to move, the partner looks elsewhere), and "a more salient winner
+   holds longer" (eq. 6). Strict eq. 5 with a rising V_I would switch between two equal
+   hands at every tick.
+4. Winner-take-all over the visible stimuli (eq. 5), the current winner keeping ties.
+5. Eq. 6: the winner's inhibition climbs the curve from where it stood when it won (see
+   :func:`~gazesim.attention.inhibition_rise`), the others' decays by 2^(-dt / half_life).
+
+State is keyed by stimulus id, so stimuli may come and go between ticks.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import expit
+
+from gazesim.attention.config import AttentionConfig
+from gazesim.attention.features import F0, F1, MAX_COLOUR_DISTANCE, _colour_contrast, _motion_contrast
+from gazesim.attention.inhibition import ObjectIOR, _peak
+from gazesim.attention.selection import select
+from gazesim.attention.stimuli import Stimuli, StimulusKind, TopDown
+
+__all__ = ["AttentionSystem", "Fixation"]
+
+_KINDS = tuple(StimulusKind)
+_HAND = int(StimulusKind.HAND)
+_FORGET = 1e-9  # inhibition below this is dropped from the memory of absent stimuli
+
+
+@dataclass(frozen=True, eq=False)
+class Fixation:
+    """What one agent attends at one tick.
+
+    Attributes
+    ----------
+    index : int
+        Row of the winner in the stimuli, -1 when nothing is visible.
+    target : str
+        The winner's id, or ``"none"``.
+    kind : StimulusKind or None
+    saliency : float
+        The winner's V_SA (eq. 4); 0.0 when there is no winner.
+    saliencies, inhibition : (n,) arrays
+        V_SA and V_I of every stimulus (read-only, new at every tick).
+    point : (3,) array
+        The fixated point (the winner's position); NaN when there is no winner.
+    t : float
+        The tick's time (s).
+    """
+
+    index: int
+    target: str
+    kind: StimulusKind | None
+    saliency: float
+    saliencies: np.ndarray
+    inhibition: np.ndarray
+    point: np.ndarray
+    t: float
+
+    @property
+    def target_kind(self) -> str:
+        """``object``, ``hand``, ``agent``, ``location`` or ``none`` (the timeline's column)."""
+        return "none" if self.kind is None else self.kind.name.lower()
+
+
+class AttentionSystem:
+    """The attention system of one agent (seed 004 section 3, seed 001 IOR).
+
+    Parameters
+    ----------
+    config : AttentionConfig, optional
+        Default ``AttentionConfig()`` (the ``gaze`` condition's settings).
+    rng : numpy.random.Generator, optional
+        Used only with ``tie_break="random"``; default ``numpy.random.default_rng(0)``.
+
+    Examples
+    --------
+    >>> from gazesim.attention import Stimuli
+    >>> scene = Stimuli.create(["cup", "hand"], kinds=[0, 1], positions=[[0, 0, 0], [0.3, 0, 0]],
+    ...                        colours=[[0.8, 0.1, 0.1], [0.9, 0.7, 0.6]],
+    ...                        context_colours=[0.5, 0.45, 0.4])
+    >>> system = AttentionSystem(AttentionConfig(preset="no-gaze"))
+    >>> system.step(scene, 0.0).target
+    'hand'
+    """
+
+    def __init__(self, config: AttentionConfig | None = None, *, rng: np.random.Generator | None = None):
+        self.config = AttentionConfig() if config is None else config
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise ValueError(f"rng: expected a numpy.random.Generator, got {type(rng).__name__}")
+        c = self.config
+        self.weights = c.weights
+        self._rng = (rng or np.random.default_rng(0)) if c.tie_break == "random" else None
+        w = self.weights
+        self._w = (w.colour, w.motion, w.skin * F0, w.skin * F1, w.gaze, w.target_colour, w.verbal, w.task)
+        self._scale = c.speed_scale_m_s
+        self._hold, self._a, self._peak = c.hold_time_s, c.rise_shape, _peak(c.rise_shape)
+        self._ea = math.exp(-c.rise_shape)
+        self._half, self._gain = c.inhibition_half_life_s, c.inhibition_gain
+        self._ior = ObjectIOR(c.ior_capacity, colour_tolerance=c.ior_colour_tolerance,
+                              move_tolerance_m=c.ior_move_tolerance_m)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything: time, inhibition, the focus and the IOR list."""
+        self._t: float | None = None
+        self._ids: tuple[str, ...] = ()
+        self._index: dict[str, int] = {}
+        self._inh = np.zeros(0)
+        self._away: dict[str, tuple[float, float]] = {}  # absent id -> (V_I, time of that value)
+        self._focus: str | None = None
+        self._elapsed = 0.0  # s the focus has been winning, on the eq. 6 curve
+        self._onset = 0.0  # the focus's V_I when it won
+        self._shunted = False
+        self._ior.clear()
+
+    @property
+    def focus(self) -> str | None:
+        """The id of the current winner, or None."""
+        return self._focus
+
+    def step(self, stimuli: Stimuli, t: float, top_down: TopDown | None = None) -> Fixation:
+        """Attend for one tick at time ``t`` (s, non-decreasing); see the module docstring.
+
+        Raises
+        ------
+        ValueError
+            When ``t`` is not finite or goes back in time, or a top-down index is out of range.
+        """
+        if not isinstance(stimuli, Stimuli):
+            raise ValueError(f"stimuli: expected a Stimuli, got {type(stimuli).__name__}")
+        if top_down is not None and not isinstance(top_down, TopDown):
+            raise ValueError(f"top_down: expected a TopDown or None, got {type(top_down).__name__}")
+        t_prev = self._t
+        dt = self._advance(t)
+        inh = self._align(stimuli, self._t if t_prev is None else t_prev)
+        drive = self._drive(stimuli, top_down)
+        if len(self._ior):
+            released = self._ior.released(
+                self._index, stimuli.colours, stimuli.positions, stimuli.visible, skip=self._focus)
+            if released:
+                inh = inh.copy()
+                inh[released] = 0.0
+        focus = self._index.get(self._focus, -1) if self._focus is not None else -1
+        inh, seen, shunted_now = self._charge(focus, inh, drive, dt)
+        s = expit(drive - self._gain * seen) if self._gain else expit(drive)
+        winner = select(s, stimuli.visible, focus, self._rng)
+        new = inh * 2.0 ** (-dt / self._half) if dt > 0.0 else inh.copy()
+        if shunted_now and winner != focus:
+            new[focus] = inh[focus]  # shunted within this tick: it starts decaying from V_SA
+        if winner >= 0:
+            new[winner] = self._win(winner == focus, float(inh[winner]), float(s[winner]), dt)
+            self._ior.record(stimuli.ids[winner], stimuli.colours[winner], stimuli.positions[winner])
+        self._focus = stimuli.ids[winner] if winner >= 0 else None
+        new.setflags(write=False)
+        s.setflags(write=False)
+        self._inh = new
+        return self._fixation(stimuli, winner, s, new)
+
+    def _advance(self, t: float) -> float:
+        t = float(t)
+        if not math.isfinite(t):
+            raise ValueError(f"t={t}: expected a finite time in seconds")
+        if self._t is not None and t < self._t:
+            raise ValueError(f"t={t}: time went back (previous step at t={self._t})")
+        dt = 0.0 if self._t is None else t - self._t
+        self._t = t
+        return dt
+
+    def _align(self, stimuli: Stimuli, t_prev: float) -> np.ndarray:
+        """Last tick's V_I in the order of ``stimuli`` (0 for new ids, decayed for returning)."""
+        ids = stimuli.ids
+        if ids is self._ids or ids == self._ids:
+            return self._inh
+        old = dict(zip(self._ids, self._inh.tolist()))
+        values = np.zeros(len(ids))
+        for i, sid in enumerate(ids):
+            if sid in old:
+                values[i] = old.pop(sid)
+            elif sid in self._away:
+                value, since = self._away.pop(sid)
+                values[i] = value * 2.0 ** (-(t_prev - since) / self._half)
+        for sid, value in old.items():  # gone from view: remember when, to decay on return
+            if value > _FORGET:
+                self._away[sid] = (value, t_prev)
+        half = self._half
+        self._away = {k: v for k, v in self._away.items() if v[0] * 2.0 ** ((v[1] - t_prev) / half) > _FORGET}
+        self._ids, self._index = ids, {sid: i for i, sid in enumerate(ids)}
+        return values
+
+    def _drive(self, stimuli: Stimuli, top_down: TopDown | None) -> np.ndarray:
+        """sum_j w_j V_j of eq. 4 for every stimulus (the inhibition comes later)."""
+        wc, wm, ws0, ws1, wg, wt, wv, wk = self._w
+        vis = stimuli.visible
+        drive = wc * _colour_contrast(stimuli.colours, stimuli.context_colours, vis)
+        drive += wm * _motion_contrast(stimuli.velocities, vis, self._scale)
+        drive += np.where((stimuli.kinds == _HAND) & vis, ws1, ws0)
+        if top_down is None:
+            return drive
+        top_down.check(len(stimuli))
+        if top_down.gaze_index is not None:
+            drive[top_down.gaze_index] += wg
+        if top_down.target_colour is not None:
+            d = np.sqrt(((stimuli.colours - top_down.target_colour) ** 2).sum(axis=1))
+            drive += wt * (1.0 - d / MAX_COLOUR_DISTANCE) * vis
+        if top_down.named_index is not None:
+            drive[top_down.named_index] += wv
+        for i in set(top_down.task_indices):
+            drive[i] += wk
+        return drive
+
+    def _charge(self, focus: int, inh: np.ndarray, drive: np.ndarray, dt: float):
+        """The inhibition eq. 4 sees: none for a charging winner, V_SA once it is shunted.
+
+        A winner whose curve reaches V_SA within this tick (elapsed + dt >= t*) is shunted
+        now, so a fixation lasts t* rounded up to a whole tick, at any control rate.
+        """
+        if focus < 0 or self._shunted:
+            return inh, inh, False
+        v = 1.0 / (1.0 + math.exp(-float(drive[focus])))
+        inh = inh.copy()
+        if self._elapsed + dt >= self._hold * v:
+            inh[focus], self._shunted = v, True
+            return inh, inh, True
+        seen = inh.copy()
+        seen[focus] = 0.0
+        return inh, seen, False
+
+    def _win(self, held: bool, inhibition: float, v: float, dt: float) -> float:
+        """Eq. 6 for the winner (see :func:`inhibition_rise`): its new V_I; advances the clock."""
+        if held:
+            self._elapsed += dt
+        else:
+            self._elapsed, self._onset, self._shunted = 0.0, inhibition, False
+        x = self._elapsed * self._peak / (self._hold * v) if v > 0.0 else math.inf
+        if x >= self._peak:
+            self._shunted = True
+            return v
+        return self._onset + (v - self._onset) * (math.exp(x - self._a) - self._ea)
+
+    def _fixation(self, stimuli: Stimuli, i: int, s: np.ndarray, inh: np.ndarray) -> Fixation:
+        if i < 0:
+            return Fixation(-1, "none", None, 0.0, s, inh, np.full(3, np.nan), self._t)
+        return Fixation(i, stimuli.ids[i], _KINDS[stimuli.kinds[i]], float(s[i]), s, inh,
+                        stimuli.positions[i].copy(), self._t)

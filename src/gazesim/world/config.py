@@ -1,0 +1,298 @@
+"""Validated configuration of a gazesim world: table, objects, robots, physics.
+
+Every model forbids unknown keys and bounds its sizes, so a scenario file with a typo or an
+impossible size fails when it is loaded, not halfway through a run. ``WorldConfig()`` is the
+standard cup-seriation scene (see :func:`standard_scene`).
+
+Frames: z is up, the table top is centred on the origin, the demonstrator stands at -x facing
++x and the imitator at +x facing -x. Object positions are (x, y) on the table top.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from gazesim.world.footprint import Footprint, check_layout
+
+Unit = Annotated[float, Field(ge=0.0, le=1.0)]
+Positive = Annotated[float, Field(gt=0.0)]
+RGB = tuple[Unit, Unit, Unit]
+XY = tuple[float, float]
+Size3 = tuple[Positive, Positive, Positive]
+ObjectId = Annotated[str, Field(min_length=1, max_length=40, pattern=r"^[A-Za-z0-9_\-]+$")]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class TableConfig(_Model):
+    """The table: a top of ``size`` (x between the robots, y, thickness) at ``height``."""
+
+    size: Size3 = (0.7, 1.0, 0.04)
+    height: Positive = 0.74
+    colour: RGB = (0.62, 0.48, 0.33)
+    friction: Positive = 0.6
+
+    @property
+    def half_extents(self) -> tuple[float, float]:
+        """Half of the top's x and y size, metres."""
+        return self.size[0] / 2.0, self.size[1] / 2.0
+
+
+class CupConfig(_Model):
+    """A hollow cup: a base disc and a wall of ``wall_pieces`` boxes (outer radius, metres)."""
+
+    id: ObjectId
+    radius: Positive
+    height: Positive
+    colour: RGB
+    position: XY
+    wall_thickness: Positive = 0.003
+    base_thickness: Positive = 0.006
+    wall_pieces: int = Field(12, ge=6, le=32)
+    mass: Positive = 0.05
+
+    @model_validator(mode="after")
+    def _walls_fit(self) -> CupConfig:
+        if self.wall_thickness >= self.radius / 2:
+            raise ValueError(f"{self.id}: wall_thickness must be below half the radius")
+        if self.base_thickness >= self.height / 2:
+            raise ValueError(f"{self.id}: base_thickness must be below half the height")
+        return self
+
+
+class BlockConfig(_Model):
+    """A box-shaped block standing on the table (or the floor)."""
+
+    id: ObjectId
+    size: Size3 = (0.05, 0.05, 0.05)
+    colour: RGB = (0.9, 0.1, 0.1)
+    position: XY = (0.0, 0.0)
+    yaw_deg: float = 0.0
+    mass: Positive = 0.1
+    surface: Literal["table", "floor"] = "table"
+
+
+class BallConfig(_Model):
+    """A ball resting on the table (or the floor, for the wheeled robot)."""
+
+    id: ObjectId = "ball"
+    radius: Positive = 0.03
+    colour: RGB = (1.0, 0.5, 0.0)
+    position: XY = (-0.2, -0.42)
+    mass: Positive = 0.05
+    surface: Literal["table", "floor"] = "table"
+
+
+class PedestalConfig(_Model):
+    """Seed 000's workbench: a fixed pedestal on the table with a green sheet on its top."""
+
+    id: ObjectId = "pedestal"
+    size: Size3 = (0.14, 0.2, 0.06)
+    position: XY = (-0.05, 0.3)
+    colour: RGB = (0.75, 0.75, 0.72)
+    sheet_colour: RGB = (0.1, 0.7, 0.2)
+    sheet_thickness: Positive = 0.002
+
+
+class HumanoidConfig(_Model):
+    """An upper-body humanoid on a fixed base: torso, neck pan/tilt, eye, two 4-joint arms.
+
+    ``position`` is the torso centre on the floor plan and ``yaw_deg`` its facing (0 = +x).
+    Lengths are metres; ``shoulder_height`` is above the floor.
+    """
+
+    name: ObjectId
+    role: Literal["demonstrator", "imitator"]
+    position: XY
+    yaw_deg: float
+    shoulder_height: Positive = 1.08
+    shoulder_width: Positive = 0.36
+    torso_depth: Positive = 0.2
+    torso_height: Positive = 0.5
+    upper_arm: Positive = 0.34
+    forearm: Positive = 0.32
+    hand_size: Positive = 0.04
+    neck_length: Positive = 0.14
+    head_radius: Positive = 0.09
+    fov_deg: float = Field(110.0, gt=0.0, lt=180.0)
+    camera_fov_deg: float = Field(60.0, gt=0.0, lt=180.0)
+    body_colour: RGB = (0.35, 0.4, 0.5)
+    head_colour: RGB = (0.8, 0.8, 0.82)
+    hand_colour: RGB = (0.96, 0.76, 0.62)
+    joint_force: Positive = 80.0
+
+    @property
+    def reach(self) -> float:
+        """Distance from the shoulder to the hand centre with the arm straight, metres."""
+        return self.upper_arm + self.forearm + self.hand_size / 2
+
+    @property
+    def eye_height(self) -> float:
+        """Height of the eye above the floor when the head is upright, metres."""
+        return self.shoulder_height + self.neck_length + 0.02
+
+
+class WheeledRobotConfig(_Model):
+    """Seed 002's small differential-drive robot with a gripper and a forward colour camera."""
+
+    name: ObjectId = "rover"
+    position: XY = (0.0, -1.2)
+    yaw_deg: float = 90.0
+    chassis: Size3 = (0.16, 0.12, 0.05)
+    wheel_radius: Positive = 0.033
+    wheel_width: Positive = 0.02
+    gripper_length: Positive = 0.12
+    camera_fov_deg: float = Field(50.0, gt=0.0, lt=180.0)
+    max_wheel_speed: Positive = 12.0
+    colour: RGB = (0.2, 0.2, 0.25)
+
+
+class WorldConfig(_Model):
+    """The whole scene, the physics rate and the simplifications in force.
+
+    ``weld_nested`` seats a cup that has come to rest inside another with a fixed constraint
+    (undone when the inner cup is grasped or placed): the placing and settling stay physical,
+    only the resting contact is simplified (see ``docs/architecture.md``, World).
+    """
+
+    table: TableConfig = TableConfig()
+    cups: list[CupConfig] = Field(default_factory=lambda: default_cups())
+    blocks: list[BlockConfig] = Field(default_factory=lambda: [default_block()])
+    ball: BallConfig | None = BallConfig()
+    pedestal: PedestalConfig | None = None
+    humanoids: list[HumanoidConfig] = Field(default_factory=lambda: default_humanoids())
+    wheeled_robot: WheeledRobotConfig | None = None
+    physics_hz: int = Field(240, ge=60, le=2000)
+    control_hz: int = Field(40, ge=1, le=1000)
+    gravity: float = Field(-9.81, le=0.0)
+    weld_nested: bool = True
+    sleeping: bool = True
+    solver_iterations: int = Field(30, ge=5, le=500)
+    floor_colour: RGB = (0.45, 0.45, 0.45)
+    background_colour: RGB = (0.85, 0.88, 0.92)
+
+    @model_validator(mode="after")
+    def _check(self) -> WorldConfig:
+        if self.physics_hz % self.control_hz:
+            raise ValueError(
+                f"physics_hz {self.physics_hz} is not a multiple of control_hz {self.control_hz}"
+            )
+        names = [h.name for h in self.humanoids]
+        names += [self.wheeled_robot.name] if self.wheeled_robot else []
+        ids = [f.id for f in self.footprints()] + names
+        dupes = sorted({i for i in ids if ids.count(i) > 1})
+        if dupes:
+            raise ValueError(f"duplicate ids: {', '.join(dupes)}")
+        check_layout(self.footprints(), self.table.half_extents)
+        return self
+
+    def footprints(self) -> list[Footprint]:
+        """The floor-plan footprint of every object, for the layout checks."""
+        out = [Footprint(c.id, c.position, radius=c.radius) for c in self.cups]
+        for b in self.blocks:
+            half = _rotated_half_extents(b.size[0], b.size[1], b.yaw_deg)
+            out.append(Footprint(b.id, b.position, half=half, surface=b.surface))
+        if self.ball is not None:
+            ball = self.ball
+            out.append(Footprint(ball.id, ball.position, radius=ball.radius, surface=ball.surface))
+        if self.pedestal is not None:
+            ped = self.pedestal
+            out.append(Footprint(ped.id, ped.position, half=(ped.size[0] / 2, ped.size[1] / 2)))
+        return out
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control tick."""
+        return self.physics_hz // self.control_hz
+
+
+def _rotated_half_extents(sx: float, sy: float, yaw_deg: float) -> tuple[float, float]:
+    c, s = abs(math.cos(math.radians(yaw_deg))), abs(math.sin(math.radians(yaw_deg)))
+    return (c * sx + s * sy) / 2, (s * sx + c * sy) / 2
+
+
+CUP_COLOURS: tuple[RGB, ...] = (
+    (0.85, 0.1, 0.75),
+    (0.1, 0.3, 0.95),
+    (0.1, 0.75, 0.2),
+    (0.95, 0.85, 0.05),
+    (0.05, 0.8, 0.85),
+)
+
+
+def default_cups(*, x: float = -0.1, gap: float = 0.04) -> list[CupConfig]:
+    """Five cups in a row along y at ``x``: cup1 (r 3.0 cm) at +y … cup5 (r 5.4 cm) at -y."""
+    radii = [0.030 + 0.006 * k for k in range(5)]
+    heights = [0.055 + 0.010 * k for k in range(5)]
+    width = 2 * sum(radii) + gap * (len(radii) - 1)
+    y = width / 2
+    cups = []
+    for k, (r, h) in enumerate(zip(radii, heights, strict=True)):
+        y -= r
+        cups.append(
+            CupConfig(
+                id=f"cup{k + 1}", radius=r, height=h, colour=CUP_COLOURS[k], position=(x, y)
+            )
+        )
+        y -= r + gap
+    return cups
+
+
+def default_block() -> BlockConfig:
+    """The red block of the push task, beside the row of cups."""
+    return BlockConfig(id="block-red", position=(-0.2, 0.42))
+
+
+def default_humanoids() -> list[HumanoidConfig]:
+    """Demonstrator at -x facing +x, imitator at +x facing -x, across the table's short side."""
+    return [
+        HumanoidConfig(name="demonstrator", role="demonstrator", position=(-0.47, 0.0), yaw_deg=0),
+        HumanoidConfig(name="imitator", role="imitator", position=(0.47, 0.0), yaw_deg=180),
+    ]
+
+
+def standard_scene() -> WorldConfig:
+    """The cup-seriation scene: two humanoids, five cups on the demonstrator's half, a block
+    and a ball."""
+    return WorldConfig()
+
+
+def mirrored(config: WorldConfig) -> WorldConfig:
+    """The same objects mirrored through x = 0 onto the other robot's half of the table.
+
+    The robots stay where they are, so the imitator finds the demonstrator's layout on its own
+    side (its left and right swapped as for a person facing the demonstrator).
+    """
+
+    def flip(xy: XY) -> XY:
+        return (-xy[0], xy[1])
+
+    cups = [c.model_copy(update={"position": flip(c.position)}) for c in config.cups]
+    blocks = [
+        b.model_copy(update={"position": flip(b.position), "yaw_deg": -b.yaw_deg})
+        for b in config.blocks
+    ]
+    update: dict[str, object] = {"cups": cups, "blocks": blocks}
+    if config.ball is not None:
+        update["ball"] = config.ball.model_copy(update={"position": flip(config.ball.position)})
+    if config.pedestal is not None:
+        ped = config.pedestal
+        update["pedestal"] = ped.model_copy(update={"position": flip(ped.position)})
+    return WorldConfig.model_validate({**config.model_dump(), **_dump(update)})
+
+
+def _dump(update: dict[str, object]) -> dict[str, object]:
+    out: dict[str, object] = {}
+    for key, value in update.items():
+        if isinstance(value, list):
+            out[key] = [v.model_dump() for v in value]
+        elif isinstance(value, BaseModel):
+            out[key] = value.model_dump()
+        else:
+            out[key] = value
+    return out

@@ -1,0 +1,349 @@
+"""The upper-body humanoid: gaze (neck pan/tilt and an eye), two 4-joint arms, ball hands.
+
+Control is by joint position targets (pybullet's position motors): :meth:`Humanoid.look_at`
+points the eye, :meth:`Humanoid.reach` solves inverse kinematics for a hand and sets the arm's
+targets. Grasping is simplified: :meth:`Humanoid.grasp` makes a fixed constraint between the
+hand and an object only when the closed hand touches the object (within ``GRASP_TOLERANCE``);
+while held, the object keeps the orientation it had when grasped (a compliant wrist) and does
+not collide with the holding arm.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import os
+import tempfile
+from typing import Literal, Protocol
+
+import numpy as np
+import pybullet as p
+
+from gazesim.world.arm_ik import ArmKinematics
+from gazesim.world.bodies import ObjectBody
+from gazesim.world.config import HumanoidConfig
+from gazesim.world.humanoid_urdf import ARM_JOINTS, SIDES, humanoid_urdf, rest_angles, yaw_quaternion
+from gazesim.world.kinematics import quat_conjugate, quat_multiply, quat_to_matrix
+
+log = logging.getLogger(__name__)
+
+Hand = Literal["left", "right"]
+GRASP_TOLERANCE = 0.01
+"""A closed hand grasps an object whose surface is within this distance, metres."""
+
+_SEED_POSES = (
+    (-0.1, 0.2, 0.0, -2.2),
+    (-0.9, 0.3, 0.5, -1.0),
+    (-0.6, 0.1, -0.5, -0.5),
+    (-1.3, 0.5, 0.0, -0.3),
+)
+
+
+class Scene(Protocol):
+    """What a robot asks of the world it lives in."""
+
+    def object_body(self, object_id: str) -> ObjectBody: ...
+
+    def on_grasp(self, object_id: str) -> None: ...
+
+
+class Humanoid:
+    """One humanoid robot in a world; built by :class:`gazesim.world.World`.
+
+    Parameters
+    ----------
+    client
+        The pybullet client id of the world.
+    cfg
+        Its sizes and placement.
+    scene
+        The world, to resolve object ids when grasping.
+    """
+
+    def __init__(self, client: int, cfg: HumanoidConfig, scene: Scene) -> None:
+        self.cfg = cfg
+        self.name = cfg.name
+        self._client = client
+        self._scene = scene
+        self.setup()
+
+    def setup(self) -> None:
+        """Load the robot into the (freshly reset) simulation and clear grasps and gaze."""
+        self.uid = self._load()
+        self._index_links()
+        self.arm_model = self._arm_models()
+        self._held: dict[str, str | None] = {"left": None, "right": None}
+        self._constraints: dict[str, int] = {}
+        self._held_orientation: dict[str, tuple[float, ...]] = {}
+        self._pending_collision: list[tuple[int, int]] = []
+        self._ik_solution = {side: self._rest[side].copy() for side in SIDES}
+        self.gaze_point: np.ndarray | None = None
+        self.reset_pose()
+
+    # -- construction ---------------------------------------------------------------------
+    def _load(self) -> int:
+        fd, path = tempfile.mkstemp(suffix=".urdf", prefix=f"gazesim-{self.name}-")
+        try:
+            with os.fdopen(fd, "w") as fh:
+                fh.write(humanoid_urdf(self.cfg))
+            base = (self.cfg.position[0], self.cfg.position[1], self.cfg.shoulder_height)
+            return p.loadURDF(
+                path, base, yaw_quaternion(self.cfg.yaw_deg), useFixedBase=True,
+                flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=self._client,
+            )
+        finally:
+            os.unlink(path)
+
+    def _index_links(self) -> None:
+        c = self._client
+        joints, links = {}, {}
+        for j in range(p.getNumJoints(self.uid, physicsClientId=c)):
+            info = p.getJointInfo(self.uid, j, physicsClientId=c)
+            joints[info[1].decode()] = j
+            links[info[12].decode()] = j
+        self.joint_index, self.link_index = joints, links
+        rest = rest_angles()
+        self.revolute = [joints[n] for n in rest]
+        self._rest_by_joint = {joints[n]: a for n, a in rest.items()}
+        self.arm_joints = {s: [joints[f"{n}_{s}"] for n in ARM_JOINTS] for s in SIDES}
+        self._rest = {
+            s: np.array([rest[f"{n}_{s}"] for n in ARM_JOINTS]) for s in SIDES
+        }
+        self.neck_joints = [joints["neck_pan"], joints["neck_tilt"]]
+        self.hand_link = {s: links[f"hand_{s}"] for s in SIDES}
+        self.head_link, self.eye_link = links["head"], links["eye"]
+        self._dof_order = sorted(self.revolute)
+        lims = [p.getJointInfo(self.uid, j, physicsClientId=c)[8:10] for j in self._dof_order]
+        self._lower = np.array([lo for lo, _ in lims])
+        self._upper = np.array([hi for _, hi in lims])
+        self.arm_links = {
+            s: [j for j in range(p.getNumJoints(self.uid, physicsClientId=c)) if j in self._arm_chain(s)]
+            for s in SIDES
+        }
+
+    def _arm_chain(self, side: str) -> set[int]:
+        names = ("shoulder", "shoulder_roll_link", "upper_arm", "forearm", "hand")
+        return {self.link_index[f"{n}_{side}"] for n in names}
+
+    def reset_pose(self) -> None:
+        """Put every joint at its rest angle with zero velocity and hold it there."""
+        c = self._client
+        for j, angle in self._rest_by_joint.items():
+            p.resetJointState(self.uid, j, angle, 0.0, physicsClientId=c)
+        self._set_targets(list(self._rest_by_joint), list(self._rest_by_joint.values()))
+        self._ik_solution = {side: self._rest[side].copy() for side in SIDES}
+
+    def _set_targets(self, joints: list[int], angles: list[float], gain: float = 0.2) -> None:
+        n = len(joints)
+        p.setJointMotorControlArray(
+            self.uid, joints, p.POSITION_CONTROL, targetPositions=angles,
+            forces=[self.cfg.joint_force] * n, positionGains=[gain] * n,
+            velocityGains=[1.0] * n, physicsClientId=self._client,
+        )
+
+    # -- ids and state --------------------------------------------------------------------
+    @property
+    def hand_ids(self) -> tuple[str, str]:
+        """Stimulus ids of the two hands, left first."""
+        return (f"{self.name}.hand.left", f"{self.name}.hand.right")
+
+    def link_pose(self, link: int) -> tuple[np.ndarray, np.ndarray]:
+        """World position and rotation matrix of a link frame."""
+        s = p.getLinkState(self.uid, link, computeForwardKinematics=True, physicsClientId=self._client)
+        return np.array(s[4]), quat_to_matrix(s[5])
+
+    def eye_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Eye position and forward unit vector (the gaze direction), world frame."""
+        pos, rot = self.link_pose(self.eye_link)
+        return pos, rot[:, 0].copy()
+
+    def head_position(self) -> np.ndarray:
+        """Centre of the head, world frame: the agent's position as a stimulus."""
+        return self.link_pose(self.head_link)[0]
+
+    def hand_position(self, hand: Hand) -> np.ndarray:
+        """Centre of a hand, world frame."""
+        return self.link_pose(self.hand_link[hand])[0]
+
+    def joint_state(self) -> np.ndarray:
+        """Angles then velocities of the 10 revolute joints (neck, left arm, right arm)."""
+        states = p.getJointStates(self.uid, self.revolute, physicsClientId=self._client)
+        return np.array([s[0] for s in states] + [s[1] for s in states])
+
+    def holding(self, hand: Hand) -> str | None:
+        """Id of the object held in ``hand``, or None."""
+        return self._held[hand]
+
+    def nearest_hand(self, point: np.ndarray) -> Hand:
+        """The hand whose shoulder is nearer ``point`` (ties go to the right hand)."""
+        pt = np.asarray(point, dtype=float)
+        d = {s: np.linalg.norm(self.shoulder_position(s)[:2] - pt[:2]) for s in SIDES}
+        return "left" if d["left"] < d["right"] else "right"
+
+    def shoulder_position(self, hand: Hand) -> np.ndarray:
+        """World position of a shoulder joint."""
+        return self.link_pose(self.link_index[f"shoulder_{hand}"])[0]
+
+    @property
+    def forward(self) -> np.ndarray:
+        """Unit vector the torso faces, world frame (horizontal)."""
+        a = math.radians(self.cfg.yaw_deg)
+        return np.array([math.cos(a), math.sin(a), 0.0])
+
+    def rest_hand_position(self, hand: Hand) -> np.ndarray:
+        """Where a hand rests: the hand's position at the arm's rest angles."""
+        return self.forward_kinematics(hand, self._rest[hand])
+
+    # -- gaze -----------------------------------------------------------------------------
+    def look_at(self, point: np.ndarray, *, max_speed: float = 6.0) -> None:
+        """Turn neck and eye so the eye's forward ray passes through ``point``.
+
+        The tilt corrects for the eye sitting above the tilt axis, so the gaze ray, not the
+        head's centre line, meets the point. ``max_speed`` (rad/s) bounds each neck joint.
+        """
+        pt = np.asarray(point, dtype=float)
+        self.gaze_point = pt.copy()
+        base = np.array([*self.cfg.position, self.cfg.shoulder_height])
+        a = math.radians(self.cfg.yaw_deg)
+        rot = np.array([[math.cos(a), math.sin(a), 0], [-math.sin(a), math.cos(a), 0], [0, 0, 1]])
+        v = rot @ (pt - base)
+        v[2] -= 0.05 + self.cfg.neck_length - 0.05
+        pan = math.atan2(v[1], v[0])
+        dist = max(math.hypot(math.hypot(v[0], v[1]), v[2]), 0.05)
+        tilt = math.atan2(-v[2], math.hypot(v[0], v[1])) + math.asin(min(0.02 / dist, 1.0))
+        angles = np.clip([pan, tilt], self._limits(self.neck_joints)[0], self._limits(self.neck_joints)[1])
+        for j, q in zip(self.neck_joints, angles, strict=True):
+            p.setJointMotorControl2(
+                self.uid, j, p.POSITION_CONTROL, targetPosition=float(q), force=self.cfg.joint_force,
+                positionGain=0.4, velocityGain=1.0, maxVelocity=max_speed, physicsClientId=self._client,
+            )
+
+    def _limits(self, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        idx = [self._dof_order.index(j) for j in joints]
+        return self._lower[idx], self._upper[idx]
+
+    # -- arms -----------------------------------------------------------------------------
+    def reach(
+        self, hand: Hand, point: np.ndarray, *, orientation: np.ndarray | None = None,
+        rng: np.random.Generator | None = None,
+    ) -> float:
+        """Solve IK for ``hand`` at ``point`` and set the arm's position targets.
+
+        Warm-started from the previous solution (cheap when the target moves a little per
+        tick); if that misses by more than 5 mm the solver is reseeded from a few fixed arm
+        poses, and from random ones drawn from ``rng`` when given, keeping the best.
+        ``orientation`` is accepted for interface symmetry and ignored: the 4-joint arm
+        controls the hand's position only (held objects keep their own orientation).
+
+        Returns
+        -------
+        float
+            Distance, metres, between ``point`` and the hand at the chosen solution.
+        """
+        del orientation
+        target = np.asarray(point, dtype=float)
+        arm = self.arm_model[hand]
+        best = arm.solve(target, self._ik_solution[hand])
+        if best[1] > 0.005:
+            flip = np.array([1.0, 1.0, 1.0, 1.0] if hand == "left" else [1.0, -1.0, -1.0, 1.0])
+            seeds = [np.array(s) * flip for s in _SEED_POSES]
+            if rng is not None:
+                seeds += [rng.uniform(arm.lower, arm.upper) for _ in range(3)]
+            for seed in seeds:
+                cand = arm.solve(target, seed, iterations=80)
+                if cand[1] < best[1] - 1e-4:
+                    best = cand
+        self._ik_solution[hand] = best[0]
+        self._set_targets(self.arm_joints[hand], [float(q) for q in best[0]])
+        return best[1]
+
+    def forward_kinematics(self, hand: Hand, angles: np.ndarray) -> np.ndarray:
+        """World position of a hand's centre for the arm angles (pitch, roll, yaw, elbow)."""
+        return self.arm_model[hand].forward(np.asarray(angles, dtype=float))[0]
+
+    def _arm_models(self) -> dict[str, ArmKinematics]:
+        base_rot = quat_to_matrix(yaw_quaternion(self.cfg.yaw_deg))
+        base = np.array([*self.cfg.position, self.cfg.shoulder_height])
+        out = {}
+        for side in SIDES:
+            s = 1.0 if side == "left" else -1.0
+            lo, hi = self._limits(self.arm_joints[side])
+            out[side] = ArmKinematics(
+                shoulder=base + base_rot @ np.array([0.0, s * self.cfg.shoulder_width / 2, 0.0]),
+                base_rot=base_rot, upper_arm=self.cfg.upper_arm,
+                reach=self.cfg.forearm + self.cfg.hand_size / 2,
+                lower=lo, upper=hi, rest=self._rest[side],
+            )
+        return out
+
+    def hold_arm(self, hand: Hand) -> None:
+        """Keep the arm's last targets (nothing to do with position motors; for symmetry)."""
+        self._set_targets(self.arm_joints[hand], [float(q) for q in self._ik_solution[hand]])
+
+    # -- grasping -------------------------------------------------------------------------
+    def grasp(self, hand: Hand, object_id: str) -> bool:
+        """Attach ``object_id`` to ``hand`` with a fixed constraint if the hand touches it.
+
+        Simplification: no finger contact is simulated; a grasp succeeds when the hand's box
+        is within ``GRASP_TOLERANCE`` of the object's surface. The object then keeps its
+        orientation and stops colliding with this arm until released.
+        """
+        if self._held[hand] is not None:
+            return False
+        body = self._scene.object_body(object_id)
+        if body.fixed or any(held == object_id for held in self._held.values()):
+            return False
+        c = self._client
+        link = self.hand_link[hand]
+        near = p.getClosestPoints(self.uid, body.uid, GRASP_TOLERANCE, link, -1, physicsClientId=c)
+        if not near:
+            log.debug("%s %s hand does not touch %s", self.name, hand, object_id)
+            return False
+        self._scene.on_grasp(object_id)
+        hand_pos, hand_orn = p.getLinkState(self.uid, link, physicsClientId=c)[4:6]
+        obj_pos, obj_orn = p.getBasePositionAndOrientation(body.uid, physicsClientId=c)
+        pivot = quat_to_matrix(obj_orn).T @ (np.array(hand_pos) - np.array(obj_pos))
+        cid = p.createConstraint(
+            self.uid, link, body.uid, -1, p.JOINT_FIXED, [0, 0, 0], [0, 0, 0], pivot.tolist(),
+            parentFrameOrientation=[0, 0, 0, 1],
+            childFrameOrientation=quat_multiply(quat_conjugate(obj_orn), hand_orn),
+            physicsClientId=c,
+        )
+        p.changeConstraint(cid, maxForce=60.0, physicsClientId=c)
+        for arm_link in self.arm_links[hand]:
+            p.setCollisionFilterPair(self.uid, body.uid, arm_link, -1, 0, physicsClientId=c)
+        self._constraints[hand], self._held[hand] = cid, object_id
+        self._held_orientation[hand] = tuple(obj_orn)
+        return True
+
+    def release(self, hand: Hand) -> str | None:
+        """Remove the grasp constraint of ``hand``; returns the released object's id."""
+        object_id = self._held[hand]
+        if object_id is None:
+            return None
+        p.removeConstraint(self._constraints.pop(hand), physicsClientId=self._client)
+        self._held[hand] = None
+        uid = self._scene.object_body(object_id).uid
+        self._pending_collision += [(uid, link) for link in self.arm_links[hand]]
+        return object_id
+
+    def update(self) -> None:
+        """Per control tick: keep held objects level; restore collisions once the hand is away."""
+        c = self._client
+        for hand, cid in self._constraints.items():
+            hand_orn = p.getLinkState(self.uid, self.hand_link[hand], physicsClientId=c)[5]
+            orn = quat_multiply(quat_conjugate(self._held_orientation[hand]), hand_orn)
+            p.changeConstraint(cid, jointChildFrameOrientation=orn, maxForce=60.0, physicsClientId=c)
+        still = []
+        for uid, link in self._pending_collision:
+            if p.getClosestPoints(self.uid, uid, 0.005, link, -1, physicsClientId=c):
+                still.append((uid, link))
+            else:
+                p.setCollisionFilterPair(self.uid, uid, link, -1, 1, physicsClientId=c)
+        self._pending_collision = still
+
+    def drop_all(self) -> None:
+        """Release both hands at once (used when the world is reset or an object teleported)."""
+        for hand in SIDES:
+            self.release(hand)  # type: ignore[arg-type]
+

@@ -1,0 +1,153 @@
+"""The URDF of gazesim's upper-body humanoid, generated from a :class:`HumanoidConfig`.
+
+The shipped ``humanoid/humanoid.urdf`` has spherical joints, no hands and breaks pybullet's IK
+(DESIGN.md), so gazesim builds its own: a fixed torso (the base, its frame at the centre of the
+shoulder line), a neck with pan (z) and tilt (y) joints, a head with an eye link looking along
+its +x axis, and two arms of four revolute joints (shoulder pitch, roll and yaw, elbow) ending
+in a ball-shaped hand whose link frame is its centre (a sphere, so clearances do not depend
+on the hand's orientation, which the 4-joint arm does not control).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from gazesim.world.config import HumanoidConfig
+
+SIDES = ("left", "right")
+ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow")
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    """One revolute joint: name, limits (radians) and its rest angle."""
+
+    name: str
+    lower: float
+    upper: float
+    rest: float
+
+
+def joint_specs(side: str) -> list[JointSpec]:
+    """The four arm joints of one side; the right arm's roll mirrors the left's."""
+    s = 1.0 if side == "left" else -1.0
+    roll_lo, roll_hi = (-0.6, 1.6) if s > 0 else (-1.6, 0.6)
+    return [
+        JointSpec(f"shoulder_pitch_{side}", -3.0, 1.0, -0.1),
+        JointSpec(f"shoulder_roll_{side}", roll_lo, roll_hi, s * 0.2),
+        JointSpec(f"shoulder_yaw_{side}", -1.6, 1.6, 0.0),
+        JointSpec(f"elbow_{side}", -2.6, 0.0, -2.2),
+    ]
+
+
+NECK = (JointSpec("neck_pan", -1.8, 1.8, 0.0), JointSpec("neck_tilt", -0.9, 1.3, 0.5))
+
+
+def _rgba(c: tuple[float, float, float]) -> str:
+    return f"{c[0]:.4f} {c[1]:.4f} {c[2]:.4f} 1"
+
+
+def _inertial(mass: float, inertia: float = 1e-3, xyz: str = "0 0 0") -> str:
+    i = f'ixx="{inertia}" iyy="{inertia}" izz="{inertia}" ixy="0" ixz="0" iyz="0"'
+    return f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/><inertia {i}/></inertial>'
+
+
+def _geom(kind: str, dims: str, xyz: str, rgba: str | None, *, collide: bool) -> str:
+    geometry = f"<geometry><{kind} {dims}/></geometry>"
+    out = ""
+    if rgba is not None:
+        material = f'<material name="m"><color rgba="{rgba}"/></material>'
+        out += f'<visual><origin xyz="{xyz}"/>{geometry}{material}</visual>'
+    if collide:
+        out += f'<collision><origin xyz="{xyz}"/>{geometry}</collision>'
+    return out
+
+
+def _link(name: str, body: str) -> str:
+    return f'<link name="{name}">{body}</link>'
+
+
+def _joint(spec: JointSpec | None, name: str, parent: str, child: str, xyz: str, axis: str) -> str:
+    if spec is None:
+        return (
+            f'<joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}"/></joint>'
+        )
+    return (
+        f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz}"/><axis xyz="{axis}"/>'
+        f'<limit lower="{spec.lower}" upper="{spec.upper}" effort="200" velocity="8"/></joint>'
+    )
+
+
+def _torso(cfg: HumanoidConfig) -> str:
+    w, d, h = cfg.shoulder_width, cfg.torso_depth, cfg.torso_height
+    col = cfg.body_colour
+    body = _inertial(20.0, 1.0)
+    body += _geom("box", f'size="{d} {w - 0.04} {h}"', f"0 0 {0.05 - h / 2}", _rgba(col), collide=True)
+    column = cfg.shoulder_height - h
+    body += _geom(
+        "cylinder", f'radius="0.07" length="{column}"', f"0 0 {-h - column / 2 + 0.05}",
+        _rgba(col), collide=False,
+    )
+    return _link("torso", body)
+
+
+def _head(cfg: HumanoidConfig) -> str:
+    pan, tilt = NECK
+    r, neck = cfg.head_radius, cfg.neck_length
+    column = _geom(
+        "cylinder", f'radius="0.035" length="{neck}"', f"0 0 {neck / 2 - 0.05}",
+        _rgba(cfg.body_colour), collide=False,
+    )
+    out = _link("neck", _inertial(0.3) + column)
+    out += _joint(pan, pan.name, "torso", "neck", "0 0 0.05", "0 0 1")
+    head = _geom("sphere", f'radius="{r}"', "0 0 0", _rgba(cfg.head_colour), collide=True)
+    out += _link("head", _inertial(1.5, 5e-3) + head)
+    out += _joint(tilt, tilt.name, "neck", "head", f"0 0 {neck - 0.05}", "0 1 0")
+    eye = _geom("sphere", 'radius="0.012"', "-0.008 0 0", "0.05 0.05 0.05 1", collide=False)
+    out += _link("eye", _inertial(0.01, 1e-5) + eye)
+    out += _joint(None, "eye_fixed", "head", "eye", f"{r + 0.01} 0 0.02", "")
+    return out
+
+
+def _arm(cfg: HumanoidConfig, side: str) -> str:
+    s = 1.0 if side == "left" else -1.0
+    pitch, roll, yaw, elbow = joint_specs(side)
+    l1, l2, hs = cfg.upper_arm, cfg.forearm, cfg.hand_size
+    col = _rgba(cfg.body_colour)
+    out = _link(f"shoulder_{side}", _inertial(0.1, 1e-4))
+    out += _joint(pitch, pitch.name, "torso", f"shoulder_{side}", f"0 {s * cfg.shoulder_width / 2} 0", "0 1 0")
+    out += _link(f"shoulder_roll_link_{side}", _inertial(0.1, 1e-4))
+    out += _joint(roll, roll.name, f"shoulder_{side}", f"shoulder_roll_link_{side}", "0 0 0", "1 0 0")
+    upper = _inertial(1.5, 0.01, f"0 0 {-l1 / 2}")
+    upper += _geom("cylinder", f'radius="0.03" length="{l1}"', f"0 0 {-l1 / 2}", col, collide=True)
+    out += _link(f"upper_arm_{side}", upper)
+    out += _joint(yaw, yaw.name, f"shoulder_roll_link_{side}", f"upper_arm_{side}", "0 0 0", "0 0 1")
+    fore = _inertial(1.0, 0.008, f"0 0 {-l2 / 2}")
+    fore += _geom("cylinder", f'radius="0.018" length="{l2 - 0.01}"', f"0 0 {-l2 / 2 + 0.005}", col, collide=True)
+    out += _link(f"forearm_{side}", fore)
+    out += _joint(elbow, elbow.name, f"upper_arm_{side}", f"forearm_{side}", f"0 0 {-l1}", "0 1 0")
+    hand = _inertial(0.3, 1e-4) + _geom("sphere", f'radius="{hs / 2}"', "0 0 0", _rgba(cfg.hand_colour), collide=True)
+    out += _link(f"hand_{side}", hand)
+    out += _joint(None, f"wrist_{side}", f"forearm_{side}", f"hand_{side}", f"0 0 {-l2 - hs / 2}", "")
+    return out
+
+
+def humanoid_urdf(cfg: HumanoidConfig) -> str:
+    """The URDF text of the humanoid described by ``cfg`` (base link ``torso``)."""
+    parts = [_torso(cfg), _head(cfg), _arm(cfg, "left"), _arm(cfg, "right")]
+    return f'<?xml version="1.0"?><robot name="{cfg.name}">{"".join(parts)}</robot>'
+
+
+def rest_angles() -> dict[str, float]:
+    """Rest angle of every revolute joint by name."""
+    specs = list(NECK) + joint_specs("left") + joint_specs("right")
+    return {s.name: s.rest for s in specs}
+
+
+def yaw_quaternion(yaw_deg: float) -> tuple[float, float, float, float]:
+    """Quaternion (x, y, z, w) of a rotation about z."""
+    h = math.radians(yaw_deg) / 2
+    return (0.0, 0.0, math.sin(h), math.cos(h))

@@ -1,0 +1,156 @@
+"""Which cup is inside which, and the optional welding of cups that rest nested.
+
+Welding (``WorldConfig.weld_nested``) is a simplification of the resting contact only: a cup
+that has settled inside another (slow, upright, inside its rim for ``SETTLE_TICKS`` checks) is
+fixed to its direct container by a fixed constraint, and the pair stops colliding. The placing
+and the settling stay physical. A weld is undone when its inner cup is grasped or teleported,
+so a cup can always be lifted out; grasping the outer cup carries the welded structure as a
+unit. Resting contact between nested hollow cups is what makes stacks expensive to simulate
+(DESIGN.md measured 15-38x real time free against 75-140x welded).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as p
+
+from gazesim.world.bodies import ObjectBody
+from gazesim.world.kinematics import quat_conjugate, quat_multiply, quat_to_matrix
+
+log = logging.getLogger(__name__)
+
+SETTLE_TICKS = 4
+SETTLE_SPEED = 0.02
+SETTLE_SPIN = 0.5
+MAX_TILT_COS = float(np.cos(np.radians(8.0)))
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Base pose and velocity of a body: stimulus centre, rotation, linear and angular velocity."""
+
+    centre: np.ndarray
+    rot: np.ndarray
+    quat: tuple[float, float, float, float]
+    com: np.ndarray
+    linear: np.ndarray
+    angular: np.ndarray
+
+
+def read_pose(client: int, body: ObjectBody) -> Pose:
+    """Current pose of an object."""
+    com, quat = p.getBasePositionAndOrientation(body.uid, physicsClientId=client)
+    lin, ang = p.getBaseVelocity(body.uid, physicsClientId=client)
+    rot = quat_to_matrix(quat)
+    centre = np.array(com) + rot @ np.array(body.com_to_centre)
+    return Pose(centre, rot, tuple(quat), np.array(com), np.array(lin), np.array(ang))
+
+
+def contains(outer: ObjectBody, po: Pose, inner: ObjectBody, pi: Pose) -> bool:
+    """True when ``inner``'s centre is inside ``outer``'s rim radius (in ``outer``'s frame) and
+    ``inner``'s bottom is below ``outer``'s rim and above its base."""
+    if outer.shape != "cup" or outer.uid == inner.uid:
+        return False
+    local = po.rot.T @ (pi.centre - po.centre)
+    if float(np.hypot(local[0], local[1])) >= outer.inner_radius:
+        return False
+    bottom = local[2] - inner.height / 2
+    return -outer.height / 2 - 0.005 < bottom < outer.height / 2
+
+
+def _near_axis(po: Pose, outer: ObjectBody, pi: Pose) -> bool:
+    """Cheap test before :func:`contains`: horizontally within the outer cup's radius."""
+    d = pi.centre - po.centre
+    return outer.uid != -1 and d[0] * d[0] + d[1] * d[1] < outer.radius * outer.radius
+
+
+def _slow(pose: Pose) -> bool:
+    lin, ang = pose.linear, pose.angular
+    return float(lin @ lin) < SETTLE_SPEED**2 and float(ang @ ang) < SETTLE_SPIN**2
+
+
+@dataclass
+class WeldManager:
+    """Welds settled nested cups to their direct container and undoes the welds on request."""
+
+    client: int
+    cups: list[ObjectBody]
+    enabled: bool = True
+    welds: dict[str, tuple[str, int]] = field(default_factory=dict)
+    _settled: dict[str, int] = field(default_factory=dict)
+
+    def direct_container(self, inner: ObjectBody, poses: dict[str, Pose]) -> ObjectBody | None:
+        """The smallest cup that contains ``inner``, or None."""
+        pi = poses[inner.id]
+        holders = [
+            c for c in self.cups
+            if _near_axis(poses[c.id], c, pi) and contains(c, poses[c.id], inner, pi)
+        ]
+        return min(holders, key=lambda c: c.radius) if holders else None
+
+    def update(self, poses: dict[str, Pose], held: set[str]) -> None:
+        """One check: count settled ticks and weld the cups that have settled long enough."""
+        if not self.enabled:
+            return
+        for cup in self.cups:
+            if cup.id in self.welds or cup.id in held or not _slow(poses[cup.id]):
+                self._settled.pop(cup.id, None)
+                continue
+            outer = self.direct_container(cup, poses)
+            if outer is None or outer.id in held or not self._calm(poses[cup.id], poses[outer.id]):
+                self._settled.pop(cup.id, None)
+                continue
+            self._settled[cup.id] = self._settled.get(cup.id, 0) + 1
+            if self._settled[cup.id] >= SETTLE_TICKS:
+                self._weld(outer, poses[outer.id], cup, poses[cup.id])
+
+    @staticmethod
+    def _calm(pi: Pose, po: Pose) -> bool:
+        return _slow(pi) and _slow(po) and float(pi.rot[:, 2] @ po.rot[:, 2]) > MAX_TILT_COS
+
+    def _weld(self, outer: ObjectBody, po: Pose, inner: ObjectBody, pi: Pose) -> None:
+        c = self.client
+        pivot = po.rot.T @ (pi.com - po.com)
+        cid = p.createConstraint(
+            outer.uid, -1, inner.uid, -1, p.JOINT_FIXED, [0, 0, 0], pivot.tolist(), [0, 0, 0],
+            parentFrameOrientation=quat_multiply(quat_conjugate(po.quat), pi.quat),
+            childFrameOrientation=[0, 0, 0, 1], physicsClientId=c,
+        )
+        p.changeConstraint(cid, maxForce=50.0, physicsClientId=c)
+        p.setCollisionFilterPair(outer.uid, inner.uid, -1, -1, 0, physicsClientId=c)
+        self.welds[inner.id] = (outer.id, cid)
+        self._settled.pop(inner.id, None)
+        log.debug("welded %s into %s", inner.id, outer.id)
+
+    def unweld(self, inner_id: str) -> None:
+        """Undo the weld of ``inner_id`` to its container, if any."""
+        if inner_id not in self.welds:
+            return
+        outer_id, cid = self.welds.pop(inner_id)
+        p.removeConstraint(cid, physicsClientId=self.client)
+        uids = {c.id: c.uid for c in self.cups}
+        p.setCollisionFilterPair(uids[outer_id], uids[inner_id], -1, -1, 1, physicsClientId=self.client)
+
+    def unweld_all_of(self, cup_id: str) -> None:
+        """Undo every weld that involves ``cup_id`` (before it is teleported)."""
+        for inner, (outer, _) in list(self.welds.items()):
+            if cup_id in (inner, outer):
+                self.unweld(inner)
+
+    def structure(self, cup_id: str) -> list[str]:
+        """``cup_id`` and every cup welded inside it, directly or through others."""
+        out, frontier = [cup_id], [cup_id]
+        while frontier:
+            outer = frontier.pop()
+            inner = [i for i, (o, _) in self.welds.items() if o == outer]
+            out += inner
+            frontier += inner
+        return out
+
+    def clear(self) -> None:
+        """Forget all welds (the simulation they lived in has been reset)."""
+        self.welds.clear()
+        self._settled.clear()

@@ -1,0 +1,489 @@
+"""The World: the one owner of a pybullet client, answering named questions about the scene.
+
+Physics runs in DIRECT mode at ``physics_hz``; the caller steps it (``step_physics``) once per
+control tick by ``substeps``. Everything is addressed by stable ids (``cup3``,
+``demonstrator.hand.right``, ``imitator``), never by pybullet indices. Nothing here draws
+random numbers: the same config gives the same states, step for step (``reset`` rebuilds the
+simulation from scratch, so a reset world equals a new one).
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any, Literal
+
+import numpy as np
+import pybullet as p
+
+from gazesim.world import bodies, camera, perception
+from gazesim.world.bodies import ObjectBody
+from gazesim.world.config import WorldConfig
+from gazesim.world.humanoid import Humanoid
+from gazesim.world.kinematics import quat_to_matrix
+from gazesim.world.nesting import Pose, WeldManager, contains, read_pose
+from gazesim.world.wheeled import WheeledRobot
+
+log = logging.getLogger(__name__)
+
+Kind = Literal["object", "hand", "agent"]
+
+
+class World:
+    """A gazesim scene in its own pybullet client.
+
+    Parameters
+    ----------
+    config
+        The scene; ``WorldConfig()`` is the standard cup-seriation scene.
+
+    Examples
+    --------
+    >>> with World(WorldConfig()) as world:  # doctest: +SKIP
+    ...     world.step_physics(world.substeps)
+    ...     world.position("cup3")
+    """
+
+    def __init__(self, config: WorldConfig | None = None) -> None:
+        self.config = config if config is not None else WorldConfig()
+        self._client = p.connect(p.DIRECT)
+        self._humanoids: dict[str, Humanoid] = {}
+        self.wheeled_robot: WheeledRobot | None = None
+        self._build()
+
+    # -- life cycle -----------------------------------------------------------------------
+    def _build(self) -> None:
+        c, cfg = self._client, self.config
+        p.resetSimulation(physicsClientId=c)
+        p.setGravity(0.0, 0.0, cfg.gravity, physicsClientId=c)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=1.0 / cfg.physics_hz, numSolverIterations=cfg.solver_iterations,
+            deterministicOverlappingPairs=1, physicsClientId=c,
+        )
+        self._steps = 0
+        self.floor_uid = bodies.build_floor(c, cfg.floor_colour)
+        self.table_uid = bodies.build_table(c, cfg.table)
+        top = cfg.table.height
+        objs = [bodies.build_cup(c, cup, top) for cup in cfg.cups]
+        objs += [bodies.build_block(c, b, top) for b in cfg.blocks]
+        if cfg.ball is not None:
+            objs.append(bodies.build_ball(c, cfg.ball, top))
+        if cfg.pedestal is not None:
+            objs.append(bodies.build_pedestal(c, cfg.pedestal, top))
+        self._objects: dict[str, ObjectBody] = {o.id: o for o in objs}
+        for o in objs:
+            if cfg.sleeping and not o.fixed:
+                p.changeDynamics(o.uid, -1, activationState=p.ACTIVATION_STATE_ENABLE_SLEEPING, physicsClientId=c)
+        if self._humanoids:  # a reset: keep the robot objects callers hold, reload them
+            for h in self._humanoids.values():
+                h.setup()
+        else:
+            self._humanoids = {h.name: Humanoid(c, h, self) for h in cfg.humanoids}
+        if cfg.wheeled_robot is not None:
+            self.wheeled_robot = WheeledRobot(c, cfg.wheeled_robot)
+        cups = [o for o in objs if o.shape == "cup"]
+        self.welds = WeldManager(c, cups, enabled=cfg.weld_nested)
+        self._colours = self._colour_table()
+        self._stimulus_sets: dict[tuple[str, bool], perception.StimulusSet] = {}
+
+    def _colour_table(self) -> dict[tuple[int, int], np.ndarray]:
+        table: dict[tuple[int, int], np.ndarray] = {
+            (self.floor_uid, -1): np.array(self.config.floor_colour),
+            (self.table_uid, -1): np.array(self.config.table.colour),
+        }
+        for o in self._objects.values():
+            table[(o.uid, -1)] = np.array(o.colour)
+        for h in self._humanoids.values():
+            n = p.getNumJoints(h.uid, physicsClientId=self._client)
+            for link in range(-1, n):
+                table[(h.uid, link)] = np.array(h.cfg.body_colour)
+            table[(h.uid, h.head_link)] = np.array(h.cfg.head_colour)
+            for link in h.hand_link.values():
+                table[(h.uid, link)] = np.array(h.cfg.hand_colour)
+        if self.wheeled_robot is not None:
+            w = self.wheeled_robot
+            for link in range(-1, p.getNumJoints(w.uid, physicsClientId=self._client)):
+                table[(w.uid, link)] = np.array(w.cfg.colour)
+        return table
+
+    def reset(self) -> None:
+        """Restore the initial layout and robot poses, drop grasps and welds, time back to 0."""
+        self.welds.clear()
+        self._build()
+
+    def close(self) -> None:
+        """Disconnect the pybullet client (idempotent)."""
+        if self._client >= 0:
+            p.disconnect(physicsClientId=self._client)
+            self._client = -1
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- time -----------------------------------------------------------------------------
+    @property
+    def physics_hz(self) -> int:
+        """Physics steps per simulated second."""
+        return self.config.physics_hz
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per control tick."""
+        return self.config.substeps
+
+    @property
+    def time(self) -> float:
+        """Simulated time, seconds."""
+        return self._steps / self.config.physics_hz
+
+    @property
+    def client_id(self) -> int:
+        """The pybullet client id (for read-only use, e.g. recording)."""
+        return self._client
+
+    def step_physics(self, n: int | None = None) -> None:
+        """Advance the physics ``n`` steps (default: one control tick's worth).
+
+        Before stepping, the robots' per-tick housekeeping runs (held objects kept level,
+        collisions restored after a release); after it, settled nested cups are welded when
+        ``weld_nested`` is on.
+        """
+        n = self.substeps if n is None else int(n)
+        if n < 0:
+            raise ValueError(f"n must be >= 0, got {n}")
+        for h in self._humanoids.values():
+            h.update()
+        for _ in range(n):
+            p.stepSimulation(physicsClientId=self._client)
+        self._steps += n
+        if self.welds.enabled and n:
+            held = {h.holding(s) for h in self._humanoids.values() for s in ("left", "right")}
+            self.welds.update(self._cup_poses(), {x for x in held if x})
+
+    # -- ids ------------------------------------------------------------------------------
+    @property
+    def object_ids(self) -> tuple[str, ...]:
+        """Ids of the objects: cups, blocks, ball, pedestal, in config order."""
+        return tuple(self._objects)
+
+    @property
+    def agent_names(self) -> tuple[str, ...]:
+        """Names of the humanoids, in config order."""
+        return tuple(self._humanoids)
+
+    @property
+    def humanoids(self) -> tuple[Humanoid, ...]:
+        """The humanoid robots, in config order."""
+        return tuple(self._humanoids.values())
+
+    def humanoid(self, name: str) -> Humanoid:
+        """The humanoid called ``name``."""
+        try:
+            return self._humanoids[name]
+        except KeyError:
+            raise KeyError(f"no humanoid {name!r}; agents are {self.agent_names}") from None
+
+    def object_body(self, object_id: str) -> ObjectBody:
+        """What the world knows of object ``object_id``."""
+        try:
+            return self._objects[object_id]
+        except KeyError:
+            raise KeyError(f"no object {object_id!r}; objects are {self.object_ids}") from None
+
+    def _resolve(self, stimulus_id: str) -> tuple[Kind, Any, int]:
+        if stimulus_id in self._objects:
+            return "object", self._objects[stimulus_id], -1
+        if stimulus_id in self._humanoids:
+            h = self._humanoids[stimulus_id]
+            return "agent", h, h.head_link
+        name, _, hand = stimulus_id.rpartition(".hand.")
+        if name in self._humanoids and hand in ("left", "right"):
+            h = self._humanoids[name]
+            return "hand", h, h.hand_link[hand]
+        raise KeyError(f"unknown stimulus id {stimulus_id!r}")
+
+    # -- named questions ------------------------------------------------------------------
+    def kind(self, stimulus_id: str) -> Kind:
+        """``"object"``, ``"hand"`` or ``"agent"``."""
+        return self._resolve(stimulus_id)[0]
+
+    def position(self, stimulus_id: str) -> np.ndarray:
+        """Centre of a stimulus (an agent's is its head), world frame, metres."""
+        kind, thing, link = self._resolve(stimulus_id)
+        if kind == "object":
+            return read_pose(self._client, thing).centre
+        return thing.link_pose(link)[0]
+
+    def velocity(self, stimulus_id: str) -> np.ndarray:
+        """Linear velocity of a stimulus, m/s."""
+        kind, thing, link = self._resolve(stimulus_id)
+        if kind == "object":
+            return np.array(p.getBaseVelocity(thing.uid, physicsClientId=self._client)[0])
+        s = p.getLinkState(thing.uid, link, computeLinkVelocity=1, physicsClientId=self._client)
+        return np.array(s[6])
+
+    def orientation(self, object_id: str) -> np.ndarray:
+        """Quaternion (x, y, z, w) of an object."""
+        return np.array(read_pose(self._client, self.object_body(object_id)).quat)
+
+    def colour(self, stimulus_id: str) -> np.ndarray:
+        """RGB colour in [0, 1]."""
+        kind, thing, link = self._resolve(stimulus_id)
+        if kind == "object":
+            return np.array(thing.colour, dtype=float)
+        return self._colours[(thing.uid, link)].copy()
+
+    def size(self, stimulus_id: str) -> float:
+        """Characteristic size (largest extent), metres."""
+        kind, thing, _ = self._resolve(stimulus_id)
+        if kind == "object":
+            return thing.size
+        return thing.cfg.hand_size if kind == "hand" else 2.0 * thing.cfg.head_radius
+
+    @property
+    def table_top(self) -> float:
+        """Height of the table's top surface, metres."""
+        return self.config.table.height
+
+    def rest_position(self, object_id: str, xy: tuple[float, float]) -> np.ndarray:
+        """Centre of an upright object standing on the table top at ``xy``."""
+        o = self.object_body(object_id)
+        return np.array([xy[0], xy[1], self.table_top + o.height / 2])
+
+    def place(self, object_id: str, position: np.ndarray, orientation: np.ndarray | None = None) -> None:
+        """Teleport an object so its centre is at ``position``, at rest; drops grasps and welds."""
+        o = self.object_body(object_id)
+        if o.fixed:
+            raise ValueError(f"{object_id} is fixed and cannot be placed")
+        for h in self._humanoids.values():
+            for hand in ("left", "right"):
+                if h.holding(hand) == object_id:
+                    h.release(hand)
+        self.welds.unweld_all_of(object_id)
+        quat = [0.0, 0.0, 0.0, 1.0] if orientation is None else [float(v) for v in orientation]
+        com = np.asarray(position, dtype=float) - quat_to_matrix(quat) @ np.array(o.com_to_centre)
+        c = self._client
+        p.resetBasePositionAndOrientation(o.uid, com.tolist(), quat, physicsClientId=c)
+        p.resetBaseVelocity(o.uid, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+        p.changeDynamics(o.uid, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=c)
+
+    def on_grasp(self, object_id: str) -> None:
+        """Hook for the robots: the object is being grasped, so unweld it and wake its structure."""
+        self.welds.unweld(object_id)
+        for cup in self.welds.structure(object_id):
+            uid = self._objects[cup].uid
+            p.changeDynamics(uid, -1, activationState=p.ACTIVATION_STATE_WAKE_UP, physicsClientId=self._client)
+
+    def hand_touches(self, agent_name: str, hand: str, object_id: str, distance: float = 0.002) -> bool:
+        """True when the agent's hand is within ``distance`` of the object's surface."""
+        h, o = self.humanoid(agent_name), self.object_body(object_id)
+        return bool(
+            p.getClosestPoints(h.uid, o.uid, distance, h.hand_link[hand], -1, physicsClientId=self._client)
+        )
+
+    def object_axes(self, object_id: str) -> np.ndarray:
+        """Rotation matrix of an object (columns: its x, y, z axes in the world frame)."""
+        return read_pose(self._client, self.object_body(object_id)).rot
+
+    # -- nesting --------------------------------------------------------------------------
+    def _cup_poses(self) -> dict[str, Pose]:
+        return {cup.id: read_pose(self._client, cup) for cup in self.welds.cups}
+
+    def contains(self, outer_id: str, inner_id: str) -> bool:
+        """True when ``inner``'s centre is inside ``outer``'s rim radius and its bottom below
+        ``outer``'s rim (and above its base)."""
+        outer, inner = self.object_body(outer_id), self.object_body(inner_id)
+        return contains(outer, read_pose(self._client, outer), inner, read_pose(self._client, inner))
+
+    def nested_order(self) -> list[list[str]]:
+        """The cups grouped into nested structures, each listed innermost first.
+
+        A structure is a chain of cups each directly inside the next; lone cups are
+        structures of one.
+        """
+        poses = self._cup_poses()
+        cups = {c.id: c for c in self.welds.cups}
+        parent = {}
+        for c in cups.values():
+            outer = self.welds.direct_container(c, poses)
+            if outer is not None:
+                parent[c.id] = outer.id
+        inner_of = {v: k for k, v in parent.items()}
+        chains = []
+        for cid in cups:
+            if cid in parent:
+                continue
+            chain = [cid]
+            while chain[-1] in inner_of:
+                chain.append(inner_of[chain[-1]])
+            chains.append(chain[::-1])
+        return chains
+
+    def nested_in_size_order(self) -> bool:
+        """True when all cups form one structure, each inside the next larger one."""
+        chains = self.nested_order()
+        by_size = sorted(self.welds.cups, key=lambda c: c.radius)
+        return len(chains) == 1 and chains[0] == [c.id for c in by_size]
+
+    # -- perception and images ------------------------------------------------------------
+    def stimulus_ids(self, agent_name: str, *, include_own_hands: bool = False) -> tuple[str, ...]:
+        """The fixed list of stimuli ``agent_name`` perceives (objects, other agents' hands,
+        other agents)."""
+        return self._stimulus_set(agent_name, include_own_hands).ids
+
+    def _stimulus_set(self, agent_name: str, own_hands: bool) -> perception.StimulusSet:
+        key = (agent_name, own_hands)
+        if key not in self._stimulus_sets:
+            self._stimulus_sets[key] = self._make_stimulus_set(agent_name, own_hands)
+        return self._stimulus_sets[key]
+
+    def _make_stimulus_set(self, agent_name: str, own_hands: bool) -> perception.StimulusSet:
+        self.humanoid(agent_name)
+        ids = list(self._objects)
+        for h in self._humanoids.values():
+            if h.name != agent_name or own_hands:
+                ids += list(h.hand_ids)
+        ids += [h.name for h in self._humanoids.values() if h.name != agent_name]
+        kinds, radii, heights, targets = [], [], [], []
+        for sid in ids:
+            kind, thing, link = self._resolve(sid)
+            kinds.append(perception.KIND_CODES[kind])
+            if kind == "object":
+                radii.append(thing.radius)
+                heights.append(max(thing.height / 2, 0.005))
+            else:
+                r = thing.cfg.hand_size / 2 if kind == "hand" else thing.cfg.head_radius
+                radii.append(r)
+                heights.append(r)
+            targets.append((thing.uid, link))
+        return perception.StimulusSet(
+            ids=tuple(ids), kinds=np.array(kinds, dtype=np.int8),
+            colours=np.array([self.colour(i) for i in ids]), sizes=np.array([self.size(i) for i in ids]),
+            radii=np.array(radii), half_heights=np.array(heights), targets=np.array(targets),
+        )
+
+    def perceive(self, agent_name: str, *, include_own_hands: bool = False) -> dict[str, Any]:
+        """The Stimuli fields (docs/architecture.md) for what ``agent_name`` sees now.
+
+        Returns a dict with ``ids``, ``kinds`` (int8), ``positions``, ``velocities``,
+        ``colours``, ``context_colours`` (n, 6, 3), ``sizes`` and ``visible``; n is constant
+        for an agent. Invisible stimuli keep their true features; ``visible`` says which are
+        seen (field of view and occlusion, seed 004 eq. 1).
+        """
+        h = self.humanoid(agent_name)
+        s = self._stimulus_set(agent_name, include_own_hands)
+        positions, velocities = self._kinematics(s)
+        eye, forward = h.eye_pose()
+        starts, ends = perception.ray_plan(eye, positions, s)
+        uids, links, where = perception.cast(self._client, starts, ends)
+        self._see_past_own_body(h, starts, ends, uids, links, where)
+        per = perception.OCCLUSION_SAMPLES + perception.CONTEXT_POINTS
+        uids, links = uids.reshape(-1, per), links.reshape(-1, per)
+        occ = perception.OCCLUSION_SAMPLES
+        seen = (uids[:, :occ] == s.targets[:, :1]) & (links[:, :occ] == s.targets[:, 1:])
+        fov = perception.in_field_of_view(eye, forward, positions, h.cfg.fov_deg)
+        context = self._hit_colours(uids[:, occ:], links[:, occ:], where.reshape(-1, per, 3)[:, occ:])
+        return {
+            "ids": s.ids, "kinds": s.kinds.copy(), "positions": positions, "velocities": velocities,
+            "colours": s.colours.copy(), "context_colours": context, "sizes": s.sizes.copy(),
+            "visible": fov & seen.any(axis=1),
+        }
+
+    def _see_past_own_body(
+        self, h: Humanoid, starts: np.ndarray, ends: np.ndarray,
+        uids: np.ndarray, links: np.ndarray, where: np.ndarray,
+    ) -> None:
+        """Recast, in place, the rays that first hit the looker's own torso, neck or head.
+
+        The eye sits on a head above a deep torso; looking down at a near cup its rays graze
+        the chest edge, which a person would see past by leaning. The body is transparent to
+        its own eyes; its hands still occlude.
+        """
+        hands = list(h.hand_link.values())
+        own = np.flatnonzero((uids == h.uid) & ~np.isin(links, hands))
+        if not len(own):
+            return
+        direction = ends[own] - starts[own]
+        direction /= np.maximum(np.linalg.norm(direction, axis=1, keepdims=True), 1e-9)
+        u2, l2, w2 = perception.cast(self._client, where[own] + 0.002 * direction, ends[own])
+        uids[own], links[own], where[own] = u2, l2, w2
+
+    def _kinematics(self, s: perception.StimulusSet) -> tuple[np.ndarray, np.ndarray]:
+        """Positions and velocities of a stimulus set, with one pybullet call per body."""
+        c = self._client
+        pos, vel = np.empty((len(s.ids), 3)), np.empty((len(s.ids), 3))
+        links: dict[int, list[tuple[int, int]]] = {}
+        for k, (uid, link) in enumerate(s.targets):
+            if link < 0:
+                com, quat = p.getBasePositionAndOrientation(int(uid), physicsClientId=c)
+                off = self._objects[s.ids[k]].com_to_centre
+                pos[k] = np.array(com) + (quat_to_matrix(quat) @ off if any(off) else 0.0)
+                vel[k] = p.getBaseVelocity(int(uid), physicsClientId=c)[0]
+            else:
+                links.setdefault(int(uid), []).append((k, int(link)))
+        for uid, pairs in links.items():
+            states = p.getLinkStates(
+                uid, [link for _, link in pairs], computeLinkVelocity=1,
+                computeForwardKinematics=1, physicsClientId=c,
+            )
+            for (k, _), st in zip(pairs, states, strict=True):
+                pos[k], vel[k] = st[4], st[6]
+        return pos, vel
+
+    def _hit_colours(self, uids: np.ndarray, links: np.ndarray, where: np.ndarray) -> np.ndarray:
+        background = np.array(self.config.background_colour, dtype=float)
+        get = self._colours.get
+        flat = [get((u, k), background) for u, k in zip(uids.ravel().tolist(), links.ravel().tolist())]
+        out = np.array(flat).reshape(uids.shape + (3,))
+        if self.config.pedestal is not None:
+            ped = self._objects[self.config.pedestal.id]
+            side = (uids == ped.uid) & (where[..., 2] < self._pedestal_top() - 0.003)
+            out[side] = self.config.pedestal.colour
+        return out
+
+    def _pedestal_top(self) -> float:
+        ped = self.config.pedestal
+        assert ped is not None
+        return self.table_top + ped.size[2] + ped.sheet_thickness
+
+    def camera_image(self, agent_name: str, width: int = 64, height: int = 64) -> tuple[np.ndarray, np.ndarray]:
+        """RGB (H, W, 3) uint8 and segmentation (H, W) int32 (body uids) from an agent's eye."""
+        if self.wheeled_robot is not None and agent_name == self.wheeled_robot.name:
+            return self.wheeled_robot.camera_image(width, height)
+        h = self.humanoid(agent_name)
+        eye, rot = h.link_pose(h.eye_link)
+        return camera.render(
+            self._client, eye + 0.01 * rot[:, 0], eye + rot[:, 0], rot[:, 2],
+            fov_deg=h.cfg.camera_fov_deg, width=width, height=height,
+        )
+
+    def scene_image(self, width: int = 320, height: int = 240) -> np.ndarray:
+        """RGB (H, W, 3) uint8 from the fixed scene camera."""
+        return camera.scene_view(self._client, width, height)
+
+    def segmentation_labels(self) -> dict[int, str]:
+        """Body uid -> stimulus id (objects and agents) for reading segmentation masks."""
+        labels = {o.uid: o.id for o in self._objects.values()}
+        labels.update({h.uid: h.name for h in self._humanoids.values()})
+        if self.wheeled_robot is not None:
+            labels[self.wheeled_robot.uid] = self.wheeled_robot.name
+        labels[self.table_uid] = "table"
+        labels[self.floor_uid] = "floor"
+        return labels
+
+    # -- state ----------------------------------------------------------------------------
+    def state_vector(self) -> np.ndarray:
+        """Every body's base pose and velocity and every robot joint state, concatenated."""
+        c = self._client
+        parts = []
+        for o in self._objects.values():
+            pos, orn = p.getBasePositionAndOrientation(o.uid, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(o.uid, physicsClientId=c)
+            parts.append(np.concatenate([pos, orn, lin, ang]))
+        parts += [h.joint_state() for h in self._humanoids.values()]
+        if self.wheeled_robot is not None:
+            pos, yaw = self.wheeled_robot.pose()
+            parts.append(np.concatenate([pos, [yaw], self.wheeled_robot.velocity()]))
+        return np.concatenate(parts)

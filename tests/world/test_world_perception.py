@@ -1,0 +1,73 @@
+"""What an agent sees: the Stimuli fields, field of view, occlusion, context colours, images."""
+
+import numpy as np
+
+from gazesim.world import BlockConfig, CupConfig, World, WorldConfig
+
+
+def _look(world: World, agent: str, point: np.ndarray, ticks: int = 12) -> None:
+    world.humanoid(agent).look_at(point)
+    for _ in range(ticks):
+        world.step_physics()
+
+
+def test_perceive_fills_the_stimuli_fields(world: World) -> None:
+    _look(world, "imitator", world.position("cup3"))
+    out = world.perceive("imitator")
+    n = len(out["ids"])
+    assert out["ids"] == world.object_ids + ("demonstrator.hand.left", "demonstrator.hand.right", "demonstrator")
+    assert out["kinds"].dtype == np.int8 and out["kinds"].tolist() == [0] * 7 + [1, 1, 2]
+    for key, shape in [("positions", (n, 3)), ("velocities", (n, 3)), ("colours", (n, 3)),
+                       ("context_colours", (n, 6, 3)), ("sizes", (n,)), ("visible", (n,))]:
+        assert out[key].shape == shape, key
+    assert out["visible"].dtype == bool and out["visible"].all()
+    assert ((out["context_colours"] >= 0) & (out["context_colours"] <= 1)).all()
+    np.testing.assert_allclose(out["positions"][2], world.position("cup3"))
+    np.testing.assert_allclose(out["colours"][7], world.humanoid("demonstrator").cfg.hand_colour)
+    own = world.perceive("imitator", include_own_hands=True)["ids"]
+    assert "imitator.hand.left" in own and "imitator" not in own
+
+
+def test_context_colours_read_the_surround(world: World) -> None:
+    _look(world, "imitator", world.position("cup1"))
+    out = world.perceive("imitator")
+    table = np.array(world.config.table.colour)
+    ring = out["context_colours"][0]
+    assert (np.abs(ring - table).sum(axis=1) < 1e-9).sum() >= 4, ring
+    assert not np.any(np.all(np.isclose(ring, world.colour("cup1")), axis=1)), "a ring never hits its own cup"
+
+
+def test_stimuli_outside_the_field_of_view_are_not_visible(world: World) -> None:
+    h = world.humanoid("imitator")
+    _look(world, "imitator", np.array([h.cfg.position[0], 2.0, 1.1]), ticks=30)
+    out = world.perceive("imitator")
+    assert not out["visible"][: len(world.object_ids)].any()
+
+
+def test_occluder_hides_what_is_behind_it() -> None:
+    cfg = WorldConfig(
+        cups=[CupConfig(id="cup1", radius=0.04, height=0.07, colour=(0, 0, 1), position=(0.0, 0.0))],
+        blocks=[BlockConfig(id="screen", size=(0.02, 0.3, 0.3), position=(0.15, 0.0))],
+        ball=None,
+    )
+    with World(cfg) as world:
+        for agent in world.agent_names:
+            world.humanoid(agent).look_at(world.position("cup1"))
+        for _ in range(12):
+            world.step_physics()
+        seen_by_imitator = dict(zip(world.perceive("imitator")["ids"], world.perceive("imitator")["visible"]))
+        seen_by_demonstrator = dict(zip(world.perceive("demonstrator")["ids"], world.perceive("demonstrator")["visible"]))
+        assert not seen_by_imitator["cup1"]
+        assert seen_by_imitator["screen"]
+        assert seen_by_demonstrator["cup1"]
+
+
+def test_camera_images(world: World) -> None:
+    _look(world, "imitator", world.position("cup3"))
+    rgb, seg = world.camera_image("imitator", 64, 48)
+    assert rgb.shape == (48, 64, 3) and rgb.dtype == np.uint8
+    assert seg.shape == (48, 64)
+    labels = world.segmentation_labels()
+    assert "cup3" in {labels.get(int(u)) for u in np.unique(seg)}
+    scene = world.scene_image(80, 60)
+    assert scene.shape == (60, 80, 3) and scene.dtype == np.uint8 and scene.std() > 0
