@@ -163,20 +163,24 @@ def view_cmd(run: Annotated[Path, typer.Argument(help="a run folder")]) -> None:
 @app.command("export")
 def export_cmd(
     run: Annotated[Path, typer.Argument(help="a run folder")],
-    format: Annotated[str, typer.Option("--format", "-f", help="csv, parquet or pymovements")] = "csv",
-    out: Annotated[Optional[Path], typer.Option("--out", "-o", help="the file to write")] = None,
+    format: Annotated[str, typer.Option("--format", "-f", help="csv or parquet")] = "csv",
+    out: Annotated[Optional[Path], typer.Option("--out", "-o", help="folder to write (default RUN/export)")] = None,
 ) -> None:
-    """Export a run's timeline (csv or parquet), or its gaze as yaw/pitch for pymovements."""
+    """Export a run's timeline, and each agent's gaze as head-centred yaw/pitch in degrees
+    (the column layout pymovements reads)."""
     from gazesim.analysis import AnalysisError
     from gazesim.analysis.export import export_run
 
-    if format not in {"csv", "parquet", "pymovements"}:
-        _fail(f"--format {format!r}: expected csv, parquet or pymovements")
+    if format not in {"csv", "parquet"}:
+        _fail(f"--format {format!r}: expected csv or parquet")
+    if not run.is_dir():
+        _fail(f"{run}: no such run folder")
     try:
-        written = export_run(run, format=format, out=out)
+        written = export_run(run, out, format=format)
     except AnalysisError as exc:
         _fail(str(exc))
-    console.print(f"wrote {written}", highlight=False)
+    for path in written:
+        console.print(f"wrote {path}", highlight=False)
 
 
 def _atomic_write(path: Path, text: str) -> None:

@@ -113,6 +113,7 @@ class Episode:
             state.new_events, state.actions, state.failed_grasps = [], [], 0
             state.place_target, state.seen_events = None, 0
         self.task.reset(self.world)
+        self.rest_eyes = {name: self.world.humanoid(name).eye_pose()[0].copy() for name in self.agents}
         self.tick = 0
         self.part = Part.DEMONSTRATION
         self.finished = False

@@ -10,7 +10,7 @@ from gazesim.agents.strategy import classify_strategy
 from gazesim.agents.tasks import arrangement, nested_in_order
 from gazesim.episode import Episode, Part
 
-__all__ = ["sequence_agreement", "summarise"]
+__all__ = ["gaze_leads", "sequence_agreement", "summarise"]
 
 
 def _edit_distance(a: list, b: list) -> int:
@@ -91,12 +91,21 @@ def summarise(episode: Episode, policies: dict[str, Any]) -> dict[str, Any]:
             "executed_agreement": round(sequence_agreement(executed, demonstrated), 4),
         }
     attention: dict[str, Any] = {"dwell_top": {a: _dwell_top(episode, a) for a in episode.agents}}
+    if scenario.task.kind.value == "seriation":
+        leads = gaze_leads(episode.rows, episode.demonstrator)
+        values = [x["lead_s"] for x in leads if x["lead_s"] is not None]
+        attention["demonstrator_gaze_lead"] = {
+            "per_movement": leads,
+            "mean_s": round(float(np.mean(values)), 4) if values else None,
+            "on_goal_share": round(len(values) / len(leads), 4) if leads else None,
+        }
     for imitator in scenario.imitators:
         attention.setdefault("joint_attention", {})[imitator] = _joint_attention(episode, imitator)
-    agents = {}
+    agents = {}  # the eye at rest and the body's facing: the frame of head-centred gaze angles
+    facing = {h.name: h.yaw_deg for h in scenario.world.humanoids}
     for name in episode.agents:
-        eye, forward = episode.world.humanoid(name).eye_pose()
-        agents[name] = {"eye": [round(float(v), 6) for v in eye], "yaw_deg": round(float(np.degrees(np.arctan2(forward[1], forward[0]))), 4)}
+        eye = episode.rest_eyes[name]
+        agents[name] = {"eye": [round(float(v), 6) for v in eye], "yaw_deg": float(facing[name])}
     summary = {
         "run_id": episode.run_id,
         "scenario": scenario.name,
@@ -128,3 +137,39 @@ def headline(summary: dict[str, Any]) -> str:
         if share is not None:
             parts.append(f"joint attention {name} {share:.0%}")
     return "; ".join(parts)
+
+
+def gaze_leads(rows: list[tuple], agent: str) -> list[dict[str, Any]]:
+    """How long the agent's gaze reached each movement's goal before its hand did.
+
+    Read from the timeline alone: within one task step (``"1→2: reach"``, ``"1→2: grasp"``,
+    ``"1→2: transport"``, ``"1→2: place_into"`` …), the hand reaches the acting object when
+    ``reach`` gives way to ``grasp`` and the target when ``transport`` gives way to
+    ``place_into``. The gaze arrives at the first tick of that movement phase on which the
+    agent attends the goal (and keeps it until the hand arrives). Lead = hand arrival − gaze
+    arrival, in seconds; None when the gaze was not on the goal as the hand arrived.
+    """
+    mine = [r for r in rows if r[6] == agent]
+    out: list[dict[str, Any]] = []
+    for i in range(1, len(mine)):
+        label, _, phase = mine[i][9].rpartition(": ")
+        before_label, _, before = mine[i - 1][9].rpartition(": ")
+        if label != before_label or (before, phase) not in (("reach", "grasp"), ("transport", "place_into")):
+            continue
+        goal = _goal_of(label, before)
+        start = i - 1
+        while start > 0 and mine[start - 1][9] == mine[i - 1][9] and mine[start - 1][7] == goal:
+            start -= 1
+        on_goal = mine[i - 1][7] == goal
+        out.append({
+            "step": label, "movement": before, "goal": goal, "hand_arrives": mine[i][5],
+            "lead_s": round(mine[i][5] - mine[start][5], 6) if on_goal else None,
+        })
+    return out
+
+
+def _goal_of(label: str, movement: str) -> str:
+    """``"(1,2)→3"`` → ``cup2`` for the reach (the outer cup grasped), ``cup3`` for the transport."""
+    acting, _, target = label.partition("→")
+    acting = acting.strip("()").split(",")[-1]
+    return f"cup{acting}" if movement == "reach" else f"cup{target}"

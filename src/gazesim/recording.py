@@ -199,7 +199,8 @@ class RunRecorder:
         winner's saliency (``attention/<agent>/saliency/winner``), gaze rays for the agents in
         ``eyes`` (``{agent: {"eye": [x, y, z], ...}}``) and the phases."""
         first_agent = None
-        for agent, rows in timeline.sort_values(["agent", "step"]).groupby("agent", sort=True):
+        ordered = timeline.sort_values(["agent", "step"])
+        for agent, rows in ordered.groupby("agent", sort=True, observed=True):
             times, steps = rows["t"].to_numpy(), rows["step"].to_numpy()
             self.log_targets(str(agent), times=times, steps=steps, targets=rows["target"].tolist())
             self.log_saliency(str(agent), times=times, steps=steps, stimuli=["winner"],

@@ -68,5 +68,9 @@ def test_batched_levenshtein_matches_textbook_dp():
     b_list = [rng.integers(0, 4, rng.integers(0, 12)) for _ in range(200)]
     expected = [_dp(list(a), list(b)) for a, b in zip(a_list, b_list)]
     assert levenshtein_pairs(a_list, b_list).tolist() == expected
-    # small chunks give the same answers
-    assert levenshtein_pairs(a_list, b_list, max_cells=30).tolist() == expected
+    assert levenshtein_pairs(a_list, b_list, method="dp").tolist() == expected
+    # patterns longer than one 64-bit block, and small chunks
+    long_a = [rng.integers(0, 5, rng.integers(60, 200)) for _ in range(30)]
+    long_b = [rng.integers(0, 5, rng.integers(0, 150)) for _ in range(30)]
+    expected = [_dp(list(a), list(b)) for a, b in zip(long_a, long_b)]
+    assert levenshtein_pairs(long_a, long_b, max_pairs=7).tolist() == expected

@@ -13,7 +13,9 @@ Each goal is chosen by the developmental stage (Greenfield et al. 1972, seed 004
   behind a nearer cup (contiguity criterion);
 - ``pairing``: a single cup into the nearest larger single cup (proximity criterion).
 
-A goal starts only once the imitator's own attention has selected its acting object.
+A goal starts only once the imitator's own attention has selected its acting object (it cues
+it top-down); a goal whose object its attention does not single out within
+``attend_timeout_s`` is dropped, as in the ``low-gain`` condition.
 """
 
 from __future__ import annotations
@@ -65,12 +67,14 @@ class ImitatorPolicy:
         table_half: tuple[float, float],
         reproduce: bool = True,
         scan_s: float = 1.0,
+        attend_timeout_s: float = 3.0,
         min_link_s: float = 0.2,
         lead_s: float = 0.5,
     ) -> None:
         self.name, self.demonstrator, self.spaces = name, demonstrator, spaces
         self.stage, self.vigilance, self.period = stage, vigilance, control_period
         self.reproduce, self.scan_s, self.min_link_s = reproduce, scan_s, min_link_s
+        self.attend_timeout_s = attend_timeout_s
         self.executor = PlanExecutor(name, spaces, table_half=table_half, lead_s=lead_s)
         self.table_half = table_half
         self.reset()
@@ -85,6 +89,8 @@ class ImitatorPolicy:
         self.recovered: list[Segment] = []
         self.placed: set[str] = set()
         self.idle_since: float | None = None
+        self.waiting_since: float | None = None
+        self.unattended: list[Goal] = []
 
     # watching --------------------------------------------------------------------------------
 
@@ -121,7 +127,13 @@ class ImitatorPolicy:
         acting, target, point = self.goals[0]
         fixation = int(obs["fixation"]) - 1
         if fixation < 0 or self.spaces.stimuli[fixation] != acting:  # attend first, then act
-            return action(self.spaces, look=acting, table_half=self.table_half)
+            self.waiting_since = self.t if self.waiting_since is None else self.waiting_since
+            if self.t - self.waiting_since < self.attend_timeout_s:
+                return action(self.spaces, look=acting, table_half=self.table_half)
+            self.unattended.append(self.goals.pop(0))  # its attention never singled it out
+            self.waiting_since = None
+            return action(self.spaces, table_half=self.table_half)
+        self.waiting_since = None
         self.goals.pop(0)
         self.current = (acting, target, point)
         hand = nearer_hand(obs, self.spaces, acting)
@@ -213,5 +225,6 @@ class ImitatorPolicy:
             ],
             "recovered_sequence": [[s.acting, s.target] for s in self.recovered],
             "categories": len(self.watcher.memory) if self.watcher else 0,
+            "unattended_goals": [[a, t] if t is not None else [a, list(p)] for a, t, p in self.unattended],
             "executed_goals": [[a, t] if t is not None else [a, list(p)] for a, t, p in self.completed],
         }

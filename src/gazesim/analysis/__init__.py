@@ -20,8 +20,10 @@ from .fixations import detect_fixations, fixation_stats, shifts
 from .grid import StateSpaceGrid, grid_dispersion, state_space_grid
 from .joint import align_agents, cross_recurrence, joint_attention, lag_peak
 from .load import Run, RunSet, find_runs, load_run, load_runs
-from .scanpath import edit_distance, scanpath_similarity, scanpaths
-from .sequences import DEFAULT_BY, NONE, RUN_KEYS, control_periods, phase_order
+from .scanpath import edit_distance, levenshtein_pairs, scanpath_similarity, scanpaths
+from .sequences import (
+    DEFAULT_BY, NONE, RUN_KEYS, control_periods, phase_order, prepare_fixations, prepare_timeline,
+)
 from .stats import bootstrap_ci, summarise
 from .transitions import stationary_entropy, transition_entropy, transition_matrix
 
@@ -33,12 +35,13 @@ __all__ = [
     "AnalysisError", "LoadError",
     "Run", "RunSet", "find_runs", "load_run", "load_runs",
     "DEFAULT_BY", "NONE", "RUN_KEYS", "control_periods", "phase_order",
+    "prepare_timeline", "prepare_fixations",
     "dwell_shares", "time_to_first_look",
     "detect_fixations", "fixation_stats", "shifts",
     "transition_matrix", "stationary_entropy", "transition_entropy",
     "align_agents", "joint_attention", "cross_recurrence", "lag_peak",
     "StateSpaceGrid", "state_space_grid", "grid_dispersion",
-    "edit_distance", "scanpaths", "scanpath_similarity",
+    "edit_distance", "levenshtein_pairs", "scanpaths", "scanpath_similarity",
     "baselines", "recurrence_baselines", "circular_cross_correlation",
     "bootstrap_ci", "summarise",
     "export_timeline", "export_run", "gaze_angles", "eyes_from_summary",

@@ -214,10 +214,13 @@ def grid_plot(grid: StateSpaceGrid, *, condition: str | None = None, flow_run: s
         if s != NONE:
             ax.add_patch(_square(i, i, "#fff2cc"))
     vmax = float(per.max()) if len(per) else 1.0
-    for (a, b), d in per.items():
-        x, y = idx[a], idx[b]
-        ax.scatter([x], [y], s=30 + 900 * d / vmax, color="#3c78d8", alpha=0.55, lw=0)
-        ax.text(x, y, f"{d:.1f}", ha="center", va="center", fontsize=6)
+    xs = np.array([idx[a] for a, _ in per.index], dtype=float)
+    ys = np.array([idx[b] for _, b in per.index], dtype=float)
+    ax.scatter(xs, ys, s=30 + 900 * per.to_numpy() / vmax, color="#3c78d8", alpha=0.55, lw=0)
+    # print the durations of the larger cells only: a 10 × 10 grid of labels is unreadable
+    for x, y, d in zip(xs, ys, per.to_numpy()):
+        if d >= 0.05 * vmax or len(per) <= 30:
+            ax.text(x, y, f"{d:.1f}", ha="center", va="center", fontsize=6)
     if flow_run is not None:
         v = grid.visits[grid.visits["run_id"] == flow_run].sort_values("start_s").head(max_flow)
         xs = v["leader_target"].map(idx).to_numpy(dtype=float)
@@ -300,7 +303,7 @@ def transition_heatmap(transitions: pd.DataFrame, *, states: Sequence[str] | Non
     im = ax.imshow(mat, cmap="Blues", vmin=0, vmax=vmax)
     for i in range(k):
         for j in range(k):
-            if mat[i, j] > 0:
+            if mat[i, j] > 0 and (k <= 8 or mat[i, j] >= 0.1 * vmax):
                 txt = f"{mat[i, j]:.2f}" if value == "probability" else f"{mat[i, j]:.0f}"
                 ax.text(j, i, txt, ha="center", va="center", fontsize=6,
                         color="white" if mat[i, j] > 0.6 * vmax else "black")

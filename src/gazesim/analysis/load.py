@@ -161,7 +161,10 @@ def load_run(path: Path | str) -> Run:
         raise LoadError(tl_path, "has no rows")
     if timeline["run_id"].nunique() != 1:
         raise LoadError(tl_path, "holds more than one run_id")
-    timeline["seed"] = timeline["seed"].astype(np.int64)
+    try:
+        timeline["seed"] = timeline["seed"].astype(np.int64)
+    except (TypeError, ValueError) as exc:
+        raise LoadError(tl_path, f"column 'seed' must hold integers ({exc})") from exc
     fx_path = path / FIXATIONS_FILE
     fixations = _read_parquet(fx_path)
     _require(fixations, FIXATION_COLUMNS, fx_path)

@@ -139,7 +139,7 @@ def _dwell_blocks(tl, agents, phases, conditions, colours, n_boot, rng) -> list:
     kinds = sorted(kind["target_kind"].unique(), key=lambda k: (k == "none", k))
     order = [(a, p, k) for a in agents for p in phases for k in kinds]
     blocks: list = [condition_table(
-        kind, title="Dwell-time share per stimulus kind and phase (%)",
+        kind, title="Dwell-time share per stimulus kind and phase (%)", details=len(order) > 40,
         rows=["agent", "phase", "target_kind"], measures=[("share", "share %", pct)],
         conditions=conditions, n_boot=n_boot, rng=rng, row_order=order,
         note="Ticks on the kind × control period / the phase's time; mean over seeds [95% CI]. "
@@ -201,10 +201,15 @@ def _fixation_blocks(tl, fx, agents, phases, conditions, colours, n_boot, rng) -
     trans = transition_matrix(fx[fx["agent"] == follower], by=[*_RUN, "agent"])
     states = sorted(set(fx.loc[fx["target"] != "none", "target"]))
     if len(trans) and states:
-        n = len(conditions)
-        k = len(states)
-        fig = F.Figure(figsize=(min(4.2 * n, 18), 1.6 + 0.45 * k), layout="constrained")
-        for ax, cond in zip(np.atleast_1d(fig.subplots(1, n)), conditions):
+        n, k = len(conditions), len(states)
+        ncols = min(n, 2 if k > 6 else 4)
+        nrows = -(-n // ncols)
+        fig = F.Figure(figsize=(ncols * (2.4 + 0.45 * k), nrows * (1.6 + 0.45 * k)),
+                       layout="constrained")
+        axes = np.atleast_1d(fig.subplots(nrows, ncols)).ravel()
+        for ax in axes[n:]:
+            ax.set_visible(False)
+        for ax, cond in zip(axes, conditions):
             F.transition_heatmap(trans[trans["condition"] == cond], states=states, ax=ax,
                                  title=f"{cond}")
         blocks.append(_figure(fig, f"Transition probabilities — {follower}", "transitions",
@@ -262,10 +267,14 @@ def _joint_blocks(tl, fx, pair, phases, conditions, n_boot, n_surrogates, max_la
     blocks.append(_figure(fig, f"Cross-recurrence against lag — {leader} and {follower}",
                           f"lag-{_slug(follower)}",
                           "Mean over seeds with 95% bootstrap band (Richardson & Dale 2005)."))
-    n = len(conditions)
-    k = len(grid.states)
-    fig = F.Figure(figsize=(min((1.8 + 0.5 * k) * n, 20), 1.6 + 0.5 * k), layout="constrained")
-    for ax, cond in zip(np.atleast_1d(fig.subplots(1, n)), conditions):
+    n, k = len(conditions), len(grid.states)
+    ncols = min(n, 2 if k > 6 else 4)
+    nrows = -(-n // ncols)
+    fig = F.Figure(figsize=(ncols * (1.8 + 0.5 * k), nrows * (1.6 + 0.5 * k)), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(nrows, ncols)).ravel()
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    for ax, cond in zip(axes, conditions):
         runs = sorted(grid.visits.loc[grid.visits["condition"] == cond, "run_id"].unique())
         F.grid_plot(grid, condition=cond, flow_run=runs[0] if runs else None, ax=ax)
     blocks.append(_figure(fig, f"State-space grids — {leader} × {follower}", f"grid-{_slug(follower)}",

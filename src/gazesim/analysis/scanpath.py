@@ -78,26 +78,102 @@ def _levenshtein_padded(a_list: Sequence[np.ndarray], b_list: Sequence[np.ndarra
     return res
 
 
+_HIGH = np.uint64(1) << np.uint64(63)
+_ONE = np.uint64(1)
+
+
+def _levenshtein_bitparallel(a_list: Sequence[np.ndarray], b_list: Sequence[np.ndarray]
+                             ) -> np.ndarray:
+    """Levenshtein distances of the pairs ``(a_list[p], b_list[p])`` by Myers' bit-vector
+    algorithm in 64-bit blocks (Myers 1999, "advance block"; Hyyrö 2003 for the global
+    distance), vectorised over the pairs: one step per (text symbol, block) instead of one per
+    DP cell.
+
+    The longer sequence of each pair is the pattern. Per column the vertical deltas of the DP
+    column are bit vectors ``Pv``/``Mv``; the horizontal delta at the pattern's last row
+    updates the score, which starts at the pattern's length. Bits above a pattern's last row
+    never influence lower bits (carries and shifts run upwards), so patterns of different
+    lengths share one batch.
+    """
+    la = np.array([len(a) for a in a_list], dtype=np.int64)
+    lb = np.array([len(b) for b in b_list], dtype=np.int64)
+    swap = lb > la
+    pat = [b if s else a for a, b, s in zip(a_list, b_list, swap)]
+    txt = [a if s else b for a, b, s in zip(a_list, b_list, swap)]
+    lp, lt = np.maximum(la, lb), np.minimum(la, lb)
+    res = lp.copy()  # right when the text is empty
+    if len(pat) == 0 or lt.max(initial=0) == 0:
+        return res
+    n_pairs = len(pat)
+    n_sym = int(max(max((int(x.max()) for x in pat if len(x)), default=0),
+                    max((int(x.max()) for x in txt if len(x)), default=0))) + 2
+    pad = n_sym - 1  # a symbol in no pattern
+    n_blocks = int((lp.max() + 63) // 64)
+    # peq[block, symbol * n_pairs + pair]: the bits of the pattern positions holding symbol
+    peq = np.zeros((n_blocks, n_sym * n_pairs), dtype=np.uint64)
+    pattern = np.full((int(lp.max()), n_pairs), pad, dtype=np.int64)
+    for k, x in enumerate(pat):
+        pattern[: len(x), k] = x
+    pairs = np.arange(n_pairs)
+    for i in range(pattern.shape[0]):  # each (pair, position) once: plain fancy assignment
+        flat = pattern[i] * n_pairs + pairs
+        peq[i // 64, flat] |= np.left_shift(_ONE, np.uint64(i % 64))
+    text = np.full((int(lt.max()), n_pairs), pad, dtype=np.int64)
+    for k, x in enumerate(txt):
+        text[: len(x), k] = x
+    pv = np.full((n_blocks, n_pairs), ~np.uint64(0), dtype=np.uint64)
+    mv = np.zeros((n_blocks, n_pairs), dtype=np.uint64)
+    last = (lp - 1) // 64
+    high = [np.where(last == blk, np.left_shift(_ONE, ((lp - 1) % 64).astype(np.uint64)), _HIGH)
+            for blk in range(n_blocks)]
+    score = lp.copy()
+    rows = np.arange(n_pairs)
+    is_last = [last == blk for blk in range(n_blocks)]
+    for j in range(text.shape[0]):
+        c = text[j] * n_pairs + rows
+        active = j < lt
+        h_pos = np.ones(n_pairs, dtype=bool)  # top boundary D[0][j] = j: delta +1 enters
+        h_neg = np.zeros(n_pairs, dtype=bool)
+        for blk in range(n_blocks):
+            eq = peq[blk].take(c)
+            p, m = pv[blk], mv[blk]
+            xv = eq | m
+            eq = eq | h_neg.astype(np.uint64)
+            xh = (((eq & p) + p) ^ p) | eq
+            ph = m | ~(xh | p)
+            mh = p & xh
+            out_pos = (ph & high[blk]) != 0
+            out_neg = (mh & high[blk]) != 0
+            at_last = is_last[blk] & active
+            score += at_last & out_pos
+            score -= at_last & out_neg
+            ph = (ph << _ONE) | h_pos.astype(np.uint64)
+            mh = (mh << _ONE) | h_neg.astype(np.uint64)
+            pv[blk] = mh | ~(xv | ph)
+            mv[blk] = ph & xv
+            h_pos, h_neg = out_pos, out_neg
+    return np.where(lt > 0, score, res)
+
+
 def levenshtein_pairs(a_list: Sequence[np.ndarray], b_list: Sequence[np.ndarray], *,
-                      max_cells: int = 4_000_000) -> np.ndarray:
-    """Levenshtein distances (unit costs) of many pairs of integer sequences, batched in
-    chunks of similar length (at most ``max_cells`` DP cells per row of a chunk)."""
+                      max_pairs: int = 20_000, method: str = "bitparallel") -> np.ndarray:
+    """Levenshtein distances (unit costs) of many pairs of non-negative integer sequences.
+
+    ``method="bitparallel"`` (Myers' bit vectors, fast) or ``"dp"`` (the padded textbook DP,
+    kept as a reference); pairs are batched in chunks of similar length.
+    """
     if len(a_list) != len(b_list):
         raise ValueError("a_list and b_list must hold the same number of sequences")
+    if method not in ("bitparallel", "dp"):
+        raise ValueError(f"method must be 'bitparallel' or 'dp', got {method!r}")
+    solve = _levenshtein_bitparallel if method == "bitparallel" else _levenshtein_padded
     la = np.array([len(a) for a in a_list])
     lb = np.array([len(b) for b in b_list])
-    order = np.lexsort((lb, la))
+    order = np.lexsort((np.minimum(la, lb), np.maximum(la, lb)))
     out = np.empty(len(a_list), dtype=np.int64)
-    i = 0
-    while i < len(order):
-        j = i + 1
-        widest = lb[order[i]] + 1
-        while j < len(order) and max(widest, lb[order[j]] + 1) * (j + 1 - i) <= max_cells:
-            widest = max(widest, lb[order[j]] + 1)
-            j += 1
-        idx = order[i:j]
-        out[idx] = _levenshtein_padded([a_list[k] for k in idx], [b_list[k] for k in idx])
-        i = j
+    for i in range(0, len(order), max_pairs):
+        idx = order[i: i + max_pairs]
+        out[idx] = solve([a_list[k] for k in idx], [b_list[k] for k in idx])
     return out
 
 

@@ -107,6 +107,10 @@ def condition_table(table: pd.DataFrame, *, title: str, rows: Sequence[str],
                  details=details)
 
 
+def _clip(text: str, width: int = 60) -> str:
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
 def outcome_table(summaries: pd.DataFrame, *, conditions: Sequence[str], n_boot: int,
                   rng: np.random.Generator, title: str = "Task outcomes") -> Table:
     """Every ``outcome.*`` and ``attention.*`` entry of ``summary.json`` per condition:
@@ -134,7 +138,7 @@ def outcome_table(summaries: pd.DataFrame, *, conditions: Sequence[str], n_boot:
         else:
             for cond in conditions:
                 counts = series[values["condition"] == cond].astype(str).value_counts()
-                cells.append(", ".join(f"{k} ×{v}" for k, v in counts.items()) or "—")
+                cells.append(_clip(", ".join(f"{k} ×{v}" for k, v in counts.items())) or "—")
             label = col
         rows.append([label, *cells])
     note = "" if rows else "summary.json gives no outcome entries."

@@ -25,23 +25,30 @@ PresetName = Literal["gaze", "no-gaze", "scan", "low-gain", "demonstrator"]
 ConstraintName = Literal["skin", "moving", "motion_vs_skin", "gaze_vs_moving", "gaze_vs_hand"]
 
 LOW_GAIN = 0.1
+TASK_GAIN = 4.0
+"""Gain of an agent's own task cue in the presets. At gain 1 a cued static cup and a moving
+hand share the focus (004 fig. 2b); at 4 the cue's weight (about 7.8) lets a cued static cup
+out-rank a moving hand (drive about 7.2 against 4.2 plus the cue) by more than the largest
+inhibition (1), so a task program can hold its own agent's gaze on the goal of a movement
+before the hand arrives (gaze leads the hand, Land et al. 1999)."""
 PRESETS: dict[str, dict[str, Any]] = {
     # 004 fig. 3a, centre and right: the imitator sees where the demonstrator looks.
-    "gaze": {},
+    "gaze": {"gains": {"task": TASK_GAIN}},
     # 004 fig. 3a, left: no gaze signal; a gaze cue, if one is passed, is ignored.
-    "no-gaze": {"gains": {"gaze": 0.0}},
+    "no-gaze": {"gains": {"gaze": 0.0, "task": TASK_GAIN}},
     # 004 section 5: "by increasing the gain of the color constraint and the inhibition of
     # return, all the objects posted on the table can be gazed alternatively".
     "scan": {
-        "gains": {"gaze": 0.0, "colour": 4.0},
+        "gains": {"gaze": 0.0, "colour": 4.0, "task": TASK_GAIN},
         "inhibition_gain": 2.0,
         "inhibition_half_life_s": 2.0,
     },
-    # 004 fig. 3b: "the weights of all constraints in the system are decreased".
+    # 004 fig. 3b: "the weights of all constraints in the system are decreased" -- the
+    # agent's own task cue included, so it cannot single out what to act on either.
     "low-gain": {"gains": {f: LOW_GAIN for f in
                            ("colour", "motion", "skin", "gaze", "target_colour", "verbal", "task")}},
     # The demonstrator attends through its task program's cues, not its partner's gaze.
-    "demonstrator": {"gains": {"gaze": 0.0}},
+    "demonstrator": {"gains": {"gaze": 0.0, "task": TASK_GAIN}},
 }
 """Named conditions: the fields each preset sets (everything else keeps its default)."""
 

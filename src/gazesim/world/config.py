@@ -119,7 +119,7 @@ class HumanoidConfig(_Model):
     hand_size: Positive = 0.04
     neck_length: Positive = 0.14
     head_radius: Positive = 0.09
-    fov_deg: float = Field(110.0, gt=0.0, lt=180.0)
+    fov_deg: float = Field(150.0, gt=0.0, lt=180.0, description="visual field incl. near periphery")
     camera_fov_deg: float = Field(60.0, gt=0.0, lt=180.0)
     body_colour: RGB = (0.35, 0.4, 0.5)
     head_colour: RGB = (0.8, 0.8, 0.82)

@@ -50,10 +50,10 @@ def read_pose(client: int, body: ObjectBody) -> Pose:
 
 
 def contains(outer: ObjectBody, po: Pose, inner: ObjectBody, pi: Pose) -> bool:
-    """True when ``inner``'s centre is inside ``outer``'s rim radius (in ``outer``'s frame) and
-    ``inner``'s bottom is below ``outer``'s rim and above its base."""
-    if outer.shape != "cup" or outer.uid == inner.uid:
-        return False
+    """True when ``inner`` fits through ``outer``'s rim, its centre is inside that rim (in
+    ``outer``'s frame) and its bottom is below ``outer``'s rim and above its base."""
+    if outer.shape != "cup" or outer.uid == inner.uid or inner.radius >= outer.inner_radius:
+        return False  # only what fits through the rim can be inside
     local = po.rot.T @ (pi.centre - po.centre)
     if float(np.hypot(local[0], local[1])) >= outer.inner_radius:
         return False
@@ -145,7 +145,7 @@ class WeldManager:
         out, frontier = [cup_id], [cup_id]
         while frontier:
             outer = frontier.pop()
-            inner = [i for i, (o, _) in self.welds.items() if o == outer]
+            inner = [i for i, (o, _) in self.welds.items() if o == outer and i not in out]
             out += inner
             frontier += inner
         return out

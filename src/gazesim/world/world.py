@@ -383,6 +383,7 @@ class World:
         uids, links = uids.reshape(-1, per), links.reshape(-1, per)
         occ = perception.OCCLUSION_SAMPLES
         seen = (uids[:, :occ] == s.targets[:, :1]) & (links[:, :occ] == s.targets[:, 1:])
+        self._see_nested_structures(s, uids[:, :occ], seen)
         fov = perception.in_field_of_view(eye, forward, positions, h.cfg.fov_deg)
         context = self._hit_colours(uids[:, occ:], links[:, occ:], where.reshape(-1, per, 3)[:, occ:])
         return {
@@ -390,6 +391,18 @@ class World:
             "colours": s.colours.copy(), "context_colours": context, "sizes": s.sizes.copy(),
             "visible": fov & seen.any(axis=1),
         }
+
+    def _see_nested_structures(self, s: perception.StimulusSet, hits: np.ndarray, seen: np.ndarray) -> None:
+        """A cup with cups welded inside it is seen when a ray meets its contents: from above,
+        the inner cups fill the view of the outer one's mouth (updates ``seen`` in place)."""
+        if not self.welds.welds:
+            return
+        uid_of = {c.id: c.uid for c in self.welds.cups}
+        for k, sid in enumerate(s.ids):
+            if sid in uid_of and not seen[k].any():
+                inside = [uid_of[c] for c in self.welds.structure(sid)[1:]]
+                if inside:
+                    seen[k] |= np.isin(hits[k], inside)
 
     def _see_past_own_body(
         self, h: Humanoid, starts: np.ndarray, ends: np.ndarray,

@@ -8,7 +8,7 @@ agents:
   demonstrator:
     role: demonstrator
     gaze_signal: false
-    attention: {preset: demonstrator, gains: {gaze: 0.0, task: 8.0}}
+    attention: {preset: demonstrator}
   imitator:
     role: imitator
     stage: subassembly
