@@ -20,6 +20,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from gazesim.agents import make_policies
+from gazesim.analysis.fixations import detect_fixations
 from gazesim.env import GazeSimEnv
 from gazesim.episode import TIMELINE_COLUMNS
 from gazesim.outcome import summarise
@@ -71,22 +72,12 @@ def timeline_table(rows: list[tuple]) -> pa.Table:
     )
 
 
-def fixation_table(rows: list[tuple], period: float) -> pa.Table:
-    """Fixations: maximal runs of consecutive ticks of one agent on one target."""
-    by_agent: dict[str, list[tuple]] = {}
-    for row in rows:
-        by_agent.setdefault(row[6], []).append(row)
-    out: list[tuple] = []
-    for agent, agent_rows in by_agent.items():
-        start = 0
-        for i in range(1, len(agent_rows) + 1):
-            if i == len(agent_rows) or agent_rows[i][7] != agent_rows[start][7]:
-                first, last = agent_rows[start], agent_rows[i - 1]
-                begin, end = first[5], last[5] + period
-                out.append((agent, first[7], first[8], first[9], begin, end, end - begin))
-                start = i
-    columns = list(zip(*out)) if out else [[] for _ in FIXATION_SCHEMA.names]
-    return pa.table(dict(zip(FIXATION_SCHEMA.names, columns)), schema=FIXATION_SCHEMA)
+def fixation_table(timeline: pa.Table) -> pa.Table:
+    """Fixations (gazesim.analysis's definition: maximal runs of one agent on one target;
+    "none" is not a fixation), in the ``fixations.parquet`` layout."""
+    fixations = detect_fixations(timeline.to_pandas())
+    table = pa.Table.from_pandas(fixations[list(FIXATION_SCHEMA.names)], schema=FIXATION_SCHEMA, preserve_index=False)
+    return table.replace_schema_metadata(None)
 
 
 def _write_parquet(table: pa.Table, path: Path) -> None:
@@ -138,9 +129,9 @@ def _simulate(env: GazeSimEnv, scenario: Scenario, folder: Path, on_tick, record
             recorder.capture(env.episode)
         if on_tick is not None:
             on_tick(env.episode.tick, env.max_cycles)
-    rows = env.timeline_rows
-    _write_parquet(timeline_table(rows), folder / "timeline.parquet")
-    _write_parquet(fixation_table(rows, scenario.control_period), folder / "fixations.parquet")
+    timeline = timeline_table(env.timeline_rows)
+    _write_parquet(timeline, folder / "timeline.parquet")
+    _write_parquet(fixation_table(timeline), folder / "fixations.parquet")
     summary = summarise(env.episode, policies)
     (folder / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True), encoding="utf-8")
     (folder / "scenario.yaml").write_text(to_yaml(scenario), encoding="utf-8")
