@@ -77,3 +77,37 @@ def test_bad_arguments_are_named():
         short_parallel(render_mode="video")
     with pytest.raises(ValueError, match="max_cycles=0"):
         short_parallel(max_cycles=0)
+
+
+THREE = """
+name: two-watchers
+world:
+  humanoids:
+    - {name: demonstrator, role: demonstrator, position: [-0.47, 0.0], yaw_deg: 0}
+    - {name: imitator, role: imitator, position: [0.47, 0.0], yaw_deg: 180}
+    - {name: imitator2, role: imitator, position: [0.0, 0.75], yaw_deg: -90}
+agents:
+  demonstrator: {role: demonstrator, gaze_signal: false, attention: {preset: demonstrator}}
+  imitator: {role: imitator, attention: {preset: gaze}}
+  imitator2: {role: imitator, gaze_signal: false, attention: {preset: no-gaze}}
+task:
+  steps:
+    - {action: place-into, object: cup1, target: cup2}
+timing: {demonstration_s: 1.0, settle_s: 0.25, imitation_s: 0.5}
+"""
+
+
+def test_several_imitators_watch_one_demonstrator(tmp_path):
+    path = tmp_path / "three.yaml"
+    path.write_text(THREE)
+    env = gazesim_env.parallel_env(str(path))
+    parallel_api_test(env, num_cycles=30)
+    observations, _ = env.reset(seed=0)
+    assert env.agents == ["demonstrator", "imitator", "imitator2"]
+    observations, *_ = env.step({a: {**env.action_space(a).sample(), "look": 0} for a in env.agents})
+    assert observations["imitator"]["partner_gaze_available"] == 1
+    assert observations["imitator2"]["partner_gaze_available"] == 0
+    # each watcher sees the demonstrator's hands among its stimuli
+    for name in ("imitator", "imitator2"):
+        assert "demonstrator.hand.right" in env.episode.spaces(name).stimuli
+    env.close()

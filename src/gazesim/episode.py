@@ -121,6 +121,7 @@ class Episode:
         self.finish_requested = False
         self.utterances: list[tuple[float, str, str]] = []
         self.demonstration: dict[str, Any] = {}
+        self.layouts: dict[str, dict[str, np.ndarray]] = {"start": dict(self._start_layout)}
         self.rows = []
         self.run_id = f"{self.scenario.name}-{self.scenario.condition}-s{seed}"
         self._attend()
@@ -239,19 +240,24 @@ class Episode:
                     "completed": self.task.done,
                     "duration_s": self.t,
                     "steps_done": self.task.index,
-                    "nested_in_order": nested_in_order(self.world),
+                    "nested_in_order": nested_in_order(self.world, self.task.cups or None),
                     "arrangement": arrangement(self.world),
                 }
+                self.layouts["demonstration_end"] = self._positions()
                 self._enter(Part.SETTLING)
         elif self.part is Part.SETTLING and elapsed >= timing.settle_s:
             if self.reproducer is not None and timing.imitation_s > 0:
                 self._restore_layout_mirrored()
+                self.layouts["imitation_start"] = self._positions()
                 self._enter(Part.IMITATION)
             else:
                 self.finished = True
         elif self.part is Part.IMITATION:
             if self.finish_requested or elapsed >= timing.imitation_s:
                 self.finished = True
+
+    def _positions(self) -> dict[str, np.ndarray]:
+        return {o: self.world.position(o).copy() for o in self.objects}
 
     def _enter(self, part: Part) -> None:
         self.part = part

@@ -86,10 +86,11 @@ def summarise(episode: Episode, policies: dict[str, Any]) -> dict[str, Any]:
             "failed_grasps": state.failed_grasps,
             "strategy_shown": classify_strategy(state.actions),
             "final_arrangement": arrangement(episode.world),
-            "nested_in_order": nested_in_order(episode.world),
+            "nested_in_order": nested_in_order(episode.world, episode.task.cups or None),
             "recovered_agreement": round(sequence_agreement(recovered, demonstrated), 4),
             "executed_agreement": round(sequence_agreement(executed, demonstrated), 4),
         }
+    outcome["task"] = task_results(episode)
     attention: dict[str, Any] = {"dwell_top": {a: _dwell_top(episode, a) for a in episode.agents}}
     if scenario.task.kind.value == "seriation":
         leads = gaze_leads(episode.rows, episode.demonstrator)
@@ -106,6 +107,7 @@ def summarise(episode: Episode, policies: dict[str, Any]) -> dict[str, Any]:
     for name in episode.agents:
         eye = episode.rest_eyes[name]
         agents[name] = {"eye": [round(float(v), 6) for v in eye], "yaw_deg": float(facing[name])}
+    said = {step.object: step.utterance for step in scenario.task.steps if step.action == "say" and step.utterance}
     summary = {
         "run_id": episode.run_id,
         "scenario": scenario.name,
@@ -115,24 +117,65 @@ def summarise(episode: Episode, policies: dict[str, Any]) -> dict[str, Any]:
         "outcome": outcome,
         "attention": attention,
         "agents": agents,
-        "utterances": [[round(t, 4), who, obj] for t, who, obj in episode.utterances],
+        "utterances": [
+            {"t": round(t, 4), "speaker": who, "object": obj, "text": said.get(obj, obj)}
+            for t, who, obj in episode.utterances
+        ],
         "simulated_s": round(episode.t, 6),
     }
     summary["headline"] = headline(summary)
     return summary
 
 
+def task_results(episode: Episode) -> list[dict[str, Any]]:
+    """Per step of a translation, push or hit task: where the object went in the
+    demonstration and in the imitation (mirrored through x = 0, as the layout is)."""
+    layouts = episode.layouts
+    end = {o: episode.world.position(o) for o in episode.objects}
+    out: list[dict[str, Any]] = []
+    for step in episode.scenario.task.steps:
+        if step.action not in ("move", "push", "hit"):
+            continue
+        row: dict[str, Any] = {"action": step.action, "object": step.object}
+        demo_end = layouts.get("demonstration_end", end)[step.object][:2]
+        imitated = "imitation_start" in layouts
+        if step.action == "move":
+            goal = np.asarray(step.to, float)
+            row["demonstration_error_m"] = round(float(np.hypot(*(demo_end - goal))), 4)
+            if imitated:
+                mirrored = goal * np.array([-1.0, 1.0])
+                row["imitation_error_m"] = round(float(np.hypot(*(end[step.object][:2] - mirrored))), 4)
+        else:
+            direction = np.asarray(step.direction, float) / np.hypot(*step.direction)
+            start = layouts["start"][step.object][:2]
+            row["demonstration_displacement_m"] = round(float((demo_end - start) @ direction), 4)
+            if imitated:
+                shift = end[step.object][:2] - layouts["imitation_start"][step.object][:2]
+                row["imitation_displacement_m"] = round(float(shift @ (direction * np.array([-1.0, 1.0]))), 4)
+        out.append(row)
+    return out
+
+
 def headline(summary: dict[str, Any]) -> str:
     """One line for the runner's table."""
     outcome = summary["outcome"]
     demo = outcome["demonstration"]
+    seriation = summary["task"] == "seriation"
     parts = [f"demo {'done' if demo.get('completed') else 'incomplete'}"]
-    if demo.get("nested_in_order") is not None:
+    if seriation and demo.get("nested_in_order") is not None:
         parts[-1] += f" (nested: {'yes' if demo['nested_in_order'] else 'no'})"
     imitation = outcome.get("imitation")
-    if imitation:
-        nested = imitation.get("nested_in_order")
-        parts.append(f"imitation {imitation['strategy_shown']}" + (f", nested: {'yes' if nested else 'no'}" if nested is not None else ""))
+    if imitation and outcome.get("imitated"):
+        if seriation:
+            nested = imitation.get("nested_in_order")
+            parts.append(f"imitation {imitation['strategy_shown']}, nested: {'yes' if nested else 'no'}")
+        else:
+            parts.append(f"imitation: {len(imitation.get('executed_goals', []))} action(s)")
+    for row in outcome.get("task", []):
+        if "imitation_error_m" in row:
+            parts.append(f"{row['object']} placed within {100 * row['imitation_error_m']:.1f} cm")
+        elif "imitation_displacement_m" in row:
+            parts.append(f"{row['object']} {row['action']} {100 * row['imitation_displacement_m']:.1f} cm")
     for name, share in summary["attention"].get("joint_attention", {}).items():
         if share is not None:
             parts.append(f"joint attention {name} {share:.0%}")

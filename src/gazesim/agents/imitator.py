@@ -33,7 +33,7 @@ from gazesim.spaces import AgentSpaces
 __all__ = ["Goal", "ImitatorPolicy"]
 
 Goal = tuple[str, str | None, tuple[float, float] | None]
-"""(acting object, target cup or None, table point or None)."""
+"""(acting object, target cup / ``"push"`` / ``"hit"`` / None, table point or direction)."""
 
 
 class ImitatorPolicy:
@@ -91,6 +91,7 @@ class ImitatorPolicy:
         self.idle_since: float | None = None
         self.waiting_since: float | None = None
         self.unattended: list[Goal] = []
+        self.scanned: set[int] = set()
 
     # watching --------------------------------------------------------------------------------
 
@@ -113,6 +114,7 @@ class ImitatorPolicy:
             self.imitation_t = self.t
             self.recovered = self.watcher.recovered(self.min_link_s)
         if self.t - self.imitation_t < self.scan_s:
+            self.scanned |= {i for i in range(len(self.spaces.stimuli)) if obs["visible"][i]}
             return action(self.spaces, table_half=self.table_half)
         if self.goals is None:
             self.goals = self._plan_goals(obs)
@@ -137,7 +139,9 @@ class ImitatorPolicy:
         self.goals.pop(0)
         self.current = (acting, target, point)
         hand = nearer_hand(obs, self.spaces, acting)
-        if target is not None:
+        if target in ("push", "hit"):
+            step = TaskStep(action=target, object=acting, direction=point)
+        elif target is not None:
             step = TaskStep(action="place-into", object=acting, target=target)
         else:
             step = TaskStep(action="move", object=acting, to=point)
@@ -150,13 +154,14 @@ class ImitatorPolicy:
         return action(self.spaces, Command(MotorSchema.IDLE), table_half=self.table_half, finish=done)
 
     def _objects(self, obs: dict[str, Any]) -> list[int]:
-        return [i for i in range(len(self.spaces.stimuli)) if int(obs["kinds"][i]) == 0 and obs["visible"][i]]
+        """The objects seen while parsing the scene (or now)."""
+        return [
+            i for i in range(len(self.spaces.stimuli))
+            if int(obs["kinds"][i]) == 0 and (obs["visible"][i] or i in self.scanned)
+        ]
 
     def _cups(self, obs: dict[str, Any]) -> list[int]:
-        return [
-            i for i, s in enumerate(self.spaces.stimuli)
-            if int(obs["kinds"][i]) == 0 and s.startswith("cup") and obs["visible"][i]
-        ]
+        return [i for i in self._objects(obs) if self.spaces.stimuli[i].startswith("cup")]
 
     def _plan_goals(self, obs: dict[str, Any]) -> list[Goal]:
         if any(seg.target is None for seg in self.recovered) or self.stage is Stage.SUBASSEMBLY:
@@ -177,6 +182,10 @@ class ImitatorPolicy:
         goals = []
         for seg in self.recovered:
             acting = by_category.get(seg.acting_category)
+            if seg.target is None and acting and seg.kind in ("push", "hit"):
+                dx, dy = seg.displacement  # mirrored, as the layout is
+                goals.append((acting, seg.kind, (-dx, dy)))
+                continue
             if seg.target is None and acting and seg.landing is not None:
                 goals.append((acting, None, (-seg.landing[0], seg.landing[1])))
                 continue
@@ -225,6 +234,6 @@ class ImitatorPolicy:
             ],
             "recovered_sequence": [[s.acting, s.target] for s in self.recovered],
             "categories": len(self.watcher.memory) if self.watcher else 0,
-            "unattended_goals": [[a, t] if t is not None else [a, list(p)] for a, t, p in self.unattended],
-            "executed_goals": [[a, t] if t is not None else [a, list(p)] for a, t, p in self.completed],
+            "unattended_goals": [[a, t] if p is None else [a, t, list(p)] for a, t, p in self.unattended],
+            "executed_goals": [[a, t] if p is None else [a, t, list(p)] for a, t, p in self.completed],
         }

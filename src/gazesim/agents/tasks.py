@@ -117,6 +117,12 @@ class TaskProgram:
         resting = np.linalg.norm(world.velocity(step.object)) < 0.01
         return bool(float(shift @ direction) > 0.03 and resting)
 
+    @property
+    def cups(self) -> list[str]:
+        """The cups the task's steps name (the ones a seriation must nest)."""
+        named = {ref for step in self.spec.steps for ref in (step.object, step.target) if ref}
+        return sorted((c for c in named if cup_number(c) is not None), key=lambda c: cup_number(c) or 0)
+
     def phase(self, schema_name: str) -> str:
         """The phase label written into the timeline: ``"(1,2)→3: transport"``."""
         if self.done:
@@ -134,10 +140,11 @@ def arrangement(world) -> dict[str, str | None]:
     return out
 
 
-def nested_in_order(world) -> bool | None:
-    """Whether every cup k sits inside cup k+1 (centre inside its rim, below its rim height);
-    None when the world has fewer than two cups."""
-    cups = sorted((o for o in world.object_ids if cup_number(o) is not None), key=cup_number)
+def nested_in_order(world, cups: list[str] | None = None) -> bool | None:
+    """Whether every cup sits inside the next larger one (centre inside its rim, below its
+    rim height), over ``cups`` (default: every cup of the world); None for fewer than two."""
+    cups = cups if cups is not None else [o for o in world.object_ids if cup_number(o) is not None]
+    cups = sorted(cups, key=lambda c: cup_number(c) or 0)
     if len(cups) < 2:
         return None
     return all(world.contains(outer, inner) for inner, outer in zip(cups, cups[1:]))

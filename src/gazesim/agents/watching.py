@@ -26,6 +26,8 @@ RESTING_SPEED = 0.015  # m/s: slower than this, resting
 RESTING_S = 0.2  # s of rest that end a carry
 NEAR_HAND = 0.16  # m: a moving object this close to a demonstrator's hand is being carried
 JOIN_S = 0.5  # s after a grasp in which objects moving with the hand join the carry
+HIT_DISTANCE = 0.25  # m: an unlifted object that travelled further than this was struck
+LIFT = 0.02  # m: an object raised more than this was carried
 SIZE_SCALE = 0.25  # m: sizes are divided by this for the categorical memory
 
 
@@ -48,6 +50,16 @@ class Segment:
     acting_category: int | None = None
     target_category: int | None = None
     landing: tuple[float, float] | None = None
+    displacement: tuple[float, float] = (0.0, 0.0)
+    lifted: bool = True
+
+    @property
+    def kind(self) -> str:
+        """``carry`` (lifted and set down), ``push`` (slid with the hand) or ``hit`` (struck
+        and sent off, moving far beyond the hand's stroke)."""
+        if self.lifted or self.target is not None:
+            return "carry"
+        return "hit" if float(np.hypot(*self.displacement)) > HIT_DISTANCE else "push"
 
 
 @dataclass
@@ -60,6 +72,8 @@ class HandEventDetector:
     carried: list[int] = field(default_factory=list)
     resting_since: float | None = None
     grasp_t: float = 0.0
+    start: np.ndarray | None = None
+    highest: np.ndarray | None = None
 
     def update(self, t: float, positions: np.ndarray, velocities: np.ndarray, visible: np.ndarray):
         """Return ("grasp", indices) or ("release", indices) when one happens, else None."""
@@ -73,8 +87,11 @@ class HandEventDetector:
             ]
             if moving:
                 self.carried, self.resting_since, self.grasp_t = moving, None, t
+                self.start = positions.copy()
+                self.highest = positions[:, 2].copy()
                 return "grasp", moving
             return None
+        self.highest = np.maximum(self.highest, positions[:, 2])
         now_moving = [i for i in self.object_indices if speed[i] > MOVING_SPEED and i not in self.carried]
         hands = positions[self.hand_indices]
         for i in now_moving:  # a structure lifted with the grasped cup joins the carry
@@ -149,6 +166,10 @@ class Watcher:
             grasp_t=self.detector.grasp_t, release_t=t,
             landing=tuple(float(v) for v in obs["positions"][acting][:2]),
         )
+        det = self.detector
+        if det.start is not None:
+            seg.displacement = tuple(float(v) for v in obs["positions"][acting][:2] - det.start[acting][:2])
+            seg.lifted = bool(det.highest[acting] - det.start[acting][2] > LIFT)
         gazed = [seg.acting, *names[:-1]] + ([seg.target] if seg.target else [])
         seg.strength = sum(self.dwell.get(s, 0.0) for s in set(gazed))
         if seg.acting in self.ever_fixated:

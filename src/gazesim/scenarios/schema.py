@@ -102,7 +102,7 @@ class AgentSpec(_Strict):
     )
     stage: Stage = Stage.SUBASSEMBLY
     vigilance: float = Field(
-        default=0.85, gt=0.0, le=1.0, description="categorical memory match threshold (ART)"
+        default=0.9, gt=0.0, le=1.0, description="categorical memory match threshold (ART)"
     )
     policy: Literal["scripted"] = "scripted"
 

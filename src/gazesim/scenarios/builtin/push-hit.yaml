@@ -16,7 +16,7 @@ task:
   kind: push-hit
   steps:
     - {action: push, object: block-red, direction: [1.0, 0.0]}
-    - {action: hit, object: ball, direction: [1.0, 0.0]}
+    - {action: hit, object: ball, direction: [0.0, 1.0]}
 
 timing: {demonstration_s: 20, settle_s: 0.75, imitation_s: 20}
 
