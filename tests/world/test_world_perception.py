@@ -41,7 +41,12 @@ def test_stimuli_outside_the_field_of_view_are_not_visible(world: World) -> None
     h = world.humanoid("imitator")
     _look(world, "imitator", np.array([h.cfg.position[0], 2.0, 1.1]), ticks=30)
     out = world.perceive("imitator")
-    assert not out["visible"][: len(world.object_ids)].any()
+    eye, forward = h.eye_pose()
+    to = out["positions"] - eye
+    angle = np.degrees(np.arccos(to @ forward / np.linalg.norm(to, axis=1)))
+    outside = angle > h.cfg.fov_deg / 2
+    assert outside[: len(world.object_ids)].sum() >= 5  # looking sideways: most are behind the edge
+    assert not out["visible"][outside].any()
 
 
 def test_occluder_hides_what_is_behind_it() -> None:
