@@ -111,11 +111,17 @@ def _clip(text: str, width: int = 60) -> str:
     return text if len(text) <= width else text[: width - 1] + "…"
 
 
+def _is_detail(series: pd.Series) -> bool:
+    """A per-run list (segments, actions, …): detail for summary.json, not a table cell."""
+    text = series.dropna()
+    return bool(len(text)) and text.map(lambda v: isinstance(v, str) and v[:1] in "[{" and len(v) > 2).all()
+
+
 def outcome_table(summaries: pd.DataFrame, *, conditions: Sequence[str], n_boot: int,
                   rng: np.random.Generator, title: str = "Task outcomes") -> Table:
     """Every ``outcome.*`` and ``attention.*`` entry of ``summary.json`` per condition:
     numbers and booleans as mean [CI] over runs (booleans as % true), text as counts."""
-    cols = [c for c in summaries.columns if c.startswith(("outcome.", "attention."))]
+    cols = [c for c in summaries.columns if c.startswith(("outcome.", "attention.")) and not _is_detail(summaries[c])]
     rows = []
     for col in cols:
         values = summaries[["condition", col]]
@@ -143,4 +149,5 @@ def outcome_table(summaries: pd.DataFrame, *, conditions: Sequence[str], n_boot:
         rows.append([label, *cells])
     note = "" if rows else "summary.json gives no outcome entries."
     return Table(title=title, columns=["entry", *conditions], rows=rows,
-                 note=note or "Mean over runs [95% bootstrap interval]; booleans as % of runs.")
+                 note=note or ("Mean over runs [95% bootstrap interval]; booleans as % of runs. "
+                               "Per-run lists (segments, actions, sequences) are in each run's summary.json."))
