@@ -32,7 +32,7 @@ from .grid import state_space_grid
 from .joint import cross_recurrence, joint_attention, lag_peak
 from .load import RunSet, load_runs
 from .scanpath import scanpath_similarity
-from .sequences import RUN_KEYS, phase_order, stimulus_kinds
+from .sequences import RUN_KEYS, coarse_phases, phase_order, stimulus_kinds
 from .stats import as_rng
 from .tables import Table, condition_table, ms, num, outcome_table, pct
 from .transitions import stationary_entropy, transition_entropy, transition_matrix
@@ -93,14 +93,18 @@ def _slug(text: str) -> str:
 
 def _scenario_section(rs: RunSet, scenario: str, *, n_boot: int, n_surrogates: int,
                       max_lag_s: float, rng: np.random.Generator) -> Section:
-    tl = rs.timeline[rs.timeline["scenario"] == scenario]
-    fx = rs.fixations[rs.fixations["scenario"] == scenario]
+    # phases at the task-step level: "1→2" joins its reach, grasp, transport, place, release
+    tl = coarse_phases(rs.timeline[rs.timeline["scenario"] == scenario])
+    fx = coarse_phases(rs.fixations[rs.fixations["scenario"] == scenario])
     sm = rs.summaries[rs.summaries["scenario"] == scenario]
     conditions = sorted(map(str, tl["condition"].unique()))
     agents = sorted(map(str, tl["agent"].unique()), key=lambda a: (a != "demonstrator", a))
     phases = phase_order(tl)
     colours = F.stimulus_colours(tl["target"].unique(), stimulus_kinds(tl))
     sec = Section(scenario=scenario, anchor=_slug(scenario))
+    sec.blocks.append(Text("Phases are task steps: a step such as (1,2)→3 joins its reach, grasp, "
+                           "transport, place and release; the imitation is one phase. The "
+                           "timelines keep the full labels."))
     sec.blocks.append(_runs_table(tl, sm, conditions))
     sec.blocks.append(outcome_table(sm, conditions=conditions, n_boot=n_boot, rng=rng))
     sec.blocks.extend(_dwell_blocks(tl, agents, phases, conditions, colours, n_boot, rng))

@@ -137,6 +137,25 @@ def phase_order(table: pd.DataFrame, *, time: str = "t") -> list[str]:
     return [str(p) for p, _ in sorted(first.items(), key=lambda kv: (kv[1], str(kv[0])))]
 
 
+def step_phase(phase: str) -> str:
+    """The task step a phase label belongs to: ``"(1,2)→3: transport"`` → ``"(1,2)→3"``,
+    ``"imitation: reach cup1"`` → ``"imitation"``, others unchanged."""
+    if phase.startswith("imitation:"):
+        return "imitation"
+    return phase.rsplit(": ", 1)[0]
+
+
+def coarse_phases(table: pd.DataFrame) -> pd.DataFrame:
+    """A copy of ``table`` with its ``phase`` column at the task-step level (:func:`step_phase`)."""
+    out = table.copy()
+    phase = out["phase"]
+    if isinstance(phase.dtype, pd.CategoricalDtype):
+        out["phase"] = phase.astype(str).map(step_phase).astype("category")
+    else:
+        out["phase"] = phase.astype(str).map(step_phase)
+    return out
+
+
 def stimulus_kinds(table: pd.DataFrame) -> dict[str, str]:
     """Map each target id to its ``target_kind`` (the first kind seen for it)."""
     pairs = table[["target", "target_kind"]].drop_duplicates("target")

@@ -114,7 +114,7 @@ def _clip(text: str, width: int = 60) -> str:
 def _is_detail(series: pd.Series) -> bool:
     """A per-run list (segments, actions, …): detail for summary.json, not a table cell."""
     text = series.dropna()
-    return bool(len(text)) and text.map(lambda v: isinstance(v, str) and v[:1] in "[{" and len(v) > 2).all()
+    return bool(len(text)) and text.map(lambda v: isinstance(v, str) and v[:1] in ("[", "{")).all()
 
 
 def outcome_table(summaries: pd.DataFrame, *, conditions: Sequence[str], n_boot: int,
