@@ -1,10 +1,14 @@
 """Speed of the world: simulated seconds per wall second, two humanoids and five cups.
 
 The demonstrator seriates the five cups with its motor schemas (sub-assembly strategy) while
-both humanoids perceive at the control rate (40 Hz) and turn their gaze (the demonstrator to
-its hand's next target, the imitator to the demonstrator's moving hand), as in a run. Physics
-at 240 Hz. Prints one JSON line per measure; the first is the headline:
-``{"name": "world_realtime_factor", "value": ..., "unit": "sim s / wall s"}``.
+both humanoids perceive at the control rate (40 Hz; the demonstrator with its own hands, as in
+the env) and turn their gaze (the demonstrator to its hand's next target, the imitator to the
+demonstrator's moving hand), as in a run. Physics at 240 Hz. Prints one JSON line per measure;
+the first is the headline:
+``{"name": "world_realtime_factor", "value": ..., "unit": "sim s / wall s"}``; then the cost
+of one ``perceive`` call (and its rays), the physics of that run per step and as a real-time
+factor, and the resting scene's physics alone. No attention or policies: ``bench_env.py``
+measures the whole env loop.
 
 Usage: ``python benchmarks/bench_world.py [--repeats N]``
 """
@@ -14,8 +18,10 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from dataclasses import dataclass
 
 import numpy as np
+import pybullet as p
 
 from gazesim.agents.motor import MotorController, MotorSchema, MotorStatus
 from gazesim.world import World, WorldConfig
@@ -26,32 +32,59 @@ PLAN = [
 ]
 
 
-def seriation_run() -> tuple[float, float, float, bool]:
-    """One seriation; returns simulated seconds, wall seconds, perception seconds, success."""
+@dataclass
+class Run:
+    """One seriation: simulated and wall seconds, the wall seconds in perceive and in the
+    physics, perceive calls, rays cast, physics steps, success."""
+
+    sim: float = 0.0
+    wall: float = 0.0
+    perceive: float = 0.0
+    physics: float = 0.0
+    calls: int = 0
+    rays: int = 0
+    steps: int = 0
+    ok: bool = False
+
+
+def seriation_run() -> Run:
+    """One seriation with both agents perceiving and looking every tick."""
+    run = Run()
+    cast = p.rayTestBatch
+
+    def counted(starts, ends, **kwargs):  # count the rays perceive casts
+        run.rays += len(starts)
+        return cast(starts, ends, **kwargs)
+
     world = World(WorldConfig())
     ctrl = MotorController(world, "demonstrator")
     demo, imitator = world.humanoid("demonstrator"), world.humanoid("imitator")
-    perceive_wall = 0.0
-    wall = time.perf_counter()
-    for k in range(1, 5):
-        names = {"acting": f"cup{k}", "target": f"cup{k + 1}", None: None}
-        hand = demo.nearest_hand(world.position(f"cup{k}"))
-        for schema, role in PLAN:
-            ctrl.command(schema, hand=hand, target=names[role])
-            while ctrl.update(world.time) is MotorStatus.RUNNING:
-                look = names[role] or names["target"]
-                demo.look_at(world.position(look))
-                imitator.look_at(world.position(f"demonstrator.hand.{hand}"))
-                t0 = time.perf_counter()
-                for agent in world.agent_names:
-                    world.perceive(agent)
-                perceive_wall += time.perf_counter() - t0
-                world.step_physics()
-    wall = time.perf_counter() - wall
-    ok = world.nested_in_size_order()
-    sim = world.time
+    p.rayTestBatch = counted
+    try:
+        wall = time.perf_counter()
+        for k in range(1, 5):
+            names = {"acting": f"cup{k}", "target": f"cup{k + 1}", None: None}
+            hand = demo.nearest_hand(world.position(f"cup{k}"))
+            for schema, role in PLAN:
+                ctrl.command(schema, hand=hand, target=names[role])
+                while ctrl.update(world.time) is MotorStatus.RUNNING:
+                    look = names[role] or names["target"]
+                    demo.look_at(world.position(look))
+                    imitator.look_at(world.position(f"demonstrator.hand.{hand}"))
+                    t0 = time.perf_counter()
+                    world.perceive("demonstrator", include_own_hands=True)
+                    world.perceive("imitator")
+                    t1 = time.perf_counter()
+                    world.step_physics()
+                    run.perceive += t1 - t0
+                    run.physics += time.perf_counter() - t1
+                    run.calls += 2
+        run.wall = time.perf_counter() - wall
+    finally:
+        p.rayTestBatch = cast
+    run.ok, run.sim, run.steps = world.nested_in_size_order(), world.time, round(world.time * world.physics_hz)
     world.close()
-    return sim, wall, perceive_wall, ok
+    return run
 
 
 def physics_only(seconds: float = 5.0) -> float:
@@ -66,18 +99,23 @@ def physics_only(seconds: float = 5.0) -> float:
     return seconds / wall
 
 
+def emit(name: str, value: float, unit: str) -> None:
+    print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     runs = [seriation_run() for _ in range(args.repeats)]
-    best = max(runs, key=lambda r: r[0] / r[1])
-    sim, wall, perceive_wall, ok = best
-    ticks = sim * 40 * 2
-    print(json.dumps({"name": "world_realtime_factor", "value": round(sim / wall, 2), "unit": "sim s / wall s"}))
-    print(json.dumps({"name": "world_perceive_ms", "value": round(1000 * perceive_wall / ticks, 3), "unit": "ms per perceive call"}))
-    print(json.dumps({"name": "world_physics_realtime_factor", "value": round(physics_only(), 2), "unit": "sim s / wall s"}))
-    print(json.dumps({"name": "world_seriation_success", "value": float(np.mean([r[3] for r in runs])), "unit": "fraction"}))
+    best = max(runs, key=lambda r: r.sim / r.wall)
+    emit("world_realtime_factor", best.sim / best.wall, "sim s / wall s")
+    emit("world_perceive_ms", 1000 * best.perceive / best.calls, "ms per perceive call")
+    emit("world_perceive_rays", best.rays / best.calls, "rays per perceive call")
+    emit("world_run_physics_us", 1e6 * best.physics / best.steps, "us per physics step (seriation, with bookkeeping)")
+    emit("world_run_physics_realtime_factor", best.sim / best.physics, "sim s / wall s (seriation physics only)")
+    emit("world_physics_realtime_factor", physics_only(), "sim s / wall s (resting scene)")
+    emit("world_seriation_success", float(np.mean([r.ok for r in runs])), "fraction")
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ from gazesim.world.config import (
     PedestalConfig,
     TableConfig,
 )
+from gazesim.world.filters import mark_static
 
 
 @dataclass(frozen=True)
@@ -54,13 +55,25 @@ def _rgba(colour: tuple[float, float, float]) -> list[float]:
     return [float(colour[0]), float(colour[1]), float(colour[2]), 1.0]
 
 
-def build_floor(client: int, colour: tuple[float, float, float]) -> int:
-    """A static plane at z = 0."""
-    col = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
+def build_floor(client: int, colour: tuple[float, float, float], *, plane: bool = True) -> int:
+    """The static floor, its surface at z = 0: a plane, or (``plane=False``) a 10 m square slab.
+
+    Use the slab when nothing stands on the floor: a plane's bounding box is infinite, so every
+    body (each of a cup's 13 pieces) is paired with it in every physics step, about 15% of a
+    step of the standard scene, while the slab's box ends just above z = 0 (what stands on the
+    floor keeps the plane, whose contacts are exact).
+    """
+    if plane:
+        col = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
+    else:
+        col = p.createCollisionShape(
+            p.GEOM_BOX, halfExtents=[5.0, 5.0, 0.05], collisionFramePosition=[0.0, 0.0, -0.05],
+            physicsClientId=client,
+        )
     vis = p.createVisualShape(
         p.GEOM_BOX, halfExtents=[3, 3, 0.001], rgbaColor=_rgba(colour), physicsClientId=client
     )
-    return p.createMultiBody(0, col, vis, [0, 0, 0], physicsClientId=client)
+    return mark_static(client, p.createMultiBody(0, col, vis, [0, 0, 0], physicsClientId=client))
 
 
 def build_table(client: int, cfg: TableConfig) -> int:
@@ -83,7 +96,7 @@ def build_table(client: int, cfg: TableConfig) -> int:
         [p.GEOM_BOX] * n, halfExtents=halves, visualFramePositions=offsets,
         rgbaColors=[_rgba(cfg.colour)] * n, physicsClientId=client,
     )
-    uid = p.createMultiBody(0, col, vis, [0, 0, 0], physicsClientId=client)
+    uid = mark_static(client, p.createMultiBody(0, col, vis, [0, 0, 0], physicsClientId=client))
     p.changeDynamics(uid, -1, lateralFriction=cfg.friction, physicsClientId=client)
     return uid
 
@@ -192,7 +205,7 @@ def build_pedestal(client: int, cfg: PedestalConfig, table_height: float) -> Obj
         rgbaColors=[_rgba(cfg.colour), _rgba(cfg.sheet_colour)], physicsClientId=client,
     )
     pos = [cfg.position[0], cfg.position[1], table_height + sz + t / 2]
-    uid = p.createMultiBody(0, col, vis, pos, physicsClientId=client)
+    uid = mark_static(client, p.createMultiBody(0, col, vis, pos, physicsClientId=client))
     return ObjectBody(
         id=cfg.id, uid=uid, shape="pedestal", colour=cfg.sheet_colour,
         radius=float(np.hypot(sx, sy)) / 2, height=t, com_to_centre=(0.0, 0.0, 0.0),

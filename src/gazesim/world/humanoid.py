@@ -22,6 +22,7 @@ import pybullet as p
 from gazesim.world.arm_ik import ArmKinematics
 from gazesim.world.bodies import ObjectBody
 from gazesim.world.config import HumanoidConfig
+from gazesim.world.filters import BodyFilter
 from gazesim.world.humanoid_urdf import ARM_JOINTS, SIDES, humanoid_urdf, rest_angles, yaw_quaternion
 from gazesim.world.kinematics import quat_conjugate, quat_multiply, quat_to_matrix
 
@@ -58,13 +59,17 @@ class Humanoid:
         Its sizes and placement.
     scene
         The world, to resolve object ids when grasping.
+    slot
+        Its index among the world's humanoids: picks its collision filter bits
+        (:class:`~gazesim.world.filters.BodyFilter`).
     """
 
-    def __init__(self, client: int, cfg: HumanoidConfig, scene: Scene) -> None:
+    def __init__(self, client: int, cfg: HumanoidConfig, scene: Scene, slot: int = 0) -> None:
         self.cfg = cfg
         self.name = cfg.name
         self._client = client
         self._scene = scene
+        self.body_filter = BodyFilter(slot)
         self.setup()
 
     def setup(self) -> None:
@@ -85,7 +90,7 @@ class Humanoid:
         fd, path = tempfile.mkstemp(suffix=".urdf", prefix=f"gazesim-{self.name}-")
         try:
             with os.fdopen(fd, "w") as fh:
-                fh.write(humanoid_urdf(self.cfg))
+                fh.write(humanoid_urdf(self.cfg, self.body_filter))
             base = (self.cfg.position[0], self.cfg.position[1], self.cfg.shoulder_height)
             return p.loadURDF(
                 path, base, yaw_quaternion(self.cfg.yaw_deg), useFixedBase=True,
@@ -110,12 +115,18 @@ class Humanoid:
             s: np.array([rest[f"{n}_{s}"] for n in ARM_JOINTS]) for s in SIDES
         }
         self.neck_joints = [joints["neck_pan"], joints["neck_tilt"]]
+        a = math.radians(self.cfg.yaw_deg)
+        self._torso_frame = (  # base position and world-to-torso rotation, for look_at
+            np.array([*self.cfg.position, self.cfg.shoulder_height]),
+            np.array([[math.cos(a), math.sin(a), 0], [-math.sin(a), math.cos(a), 0], [0, 0, 1]]),
+        )
         self.hand_link = {s: links[f"hand_{s}"] for s in SIDES}
         self.head_link, self.eye_link = links["head"], links["eye"]
         self._dof_order = sorted(self.revolute)
         lims = [p.getJointInfo(self.uid, j, physicsClientId=c)[8:10] for j in self._dof_order]
         self._lower = np.array([lo for lo, _ in lims])
         self._upper = np.array([hi for _, hi in lims])
+        self._neck_limits = self._limits(self.neck_joints)
         self.arm_links = {
             s: [j for j in range(p.getNumJoints(self.uid, physicsClientId=c)) if j in self._arm_chain(s)]
             for s in SIDES
@@ -203,15 +214,13 @@ class Humanoid:
         """
         pt = np.asarray(point, dtype=float)
         self.gaze_point = pt.copy()
-        base = np.array([*self.cfg.position, self.cfg.shoulder_height])
-        a = math.radians(self.cfg.yaw_deg)
-        rot = np.array([[math.cos(a), math.sin(a), 0], [-math.sin(a), math.cos(a), 0], [0, 0, 1]])
+        base, rot = self._torso_frame
         v = rot @ (pt - base)
         v[2] -= 0.05 + self.cfg.neck_length - 0.05
         pan = math.atan2(v[1], v[0])
         dist = max(math.hypot(math.hypot(v[0], v[1]), v[2]), 0.05)
         tilt = math.atan2(-v[2], math.hypot(v[0], v[1])) + math.asin(min(0.02 / dist, 1.0))
-        angles = np.clip([pan, tilt], self._limits(self.neck_joints)[0], self._limits(self.neck_joints)[1])
+        angles = np.clip([pan, tilt], *self._neck_limits)
         for j, q in zip(self.neck_joints, angles, strict=True):
             p.setJointMotorControl2(
                 self.uid, j, p.POSITION_CONTROL, targetPosition=float(q), force=self.cfg.joint_force,

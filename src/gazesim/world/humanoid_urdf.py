@@ -6,6 +6,10 @@ shoulder line), a neck with pan (z) and tilt (y) joints, a head with an eye link
 its +x axis, and two arms of four revolute joints (shoulder pitch, roll and yaw, elbow) ending
 in a ball-shaped hand whose link frame is its centre (a sphere, so clearances do not depend
 on the hand's orientation, which the 4-joint arm does not control).
+
+The collision elements of the torso, head and arms carry pybullet's ``group``/``mask``
+attributes (:class:`gazesim.world.filters.BodyFilter`) so that the robot's own eye rays pass
+through them (not through its hands), with no change to which bodies touch which.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import math
 from dataclasses import dataclass
 
 from gazesim.world.config import HumanoidConfig
+from gazesim.world.filters import BodyFilter
 
 SIDES = ("left", "right")
 ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow")
@@ -53,14 +58,14 @@ def _inertial(mass: float, inertia: float = 1e-3, xyz: str = "0 0 0") -> str:
     return f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/><inertia {i}/></inertial>'
 
 
-def _geom(kind: str, dims: str, xyz: str, rgba: str | None, *, collide: bool) -> str:
+def _geom(kind: str, dims: str, xyz: str, rgba: str | None, *, collide: bool, filt: str = "") -> str:
     geometry = f"<geometry><{kind} {dims}/></geometry>"
     out = ""
     if rgba is not None:
         material = f'<material name="m"><color rgba="{rgba}"/></material>'
         out += f'<visual><origin xyz="{xyz}"/>{geometry}{material}</visual>'
     if collide:
-        out += f'<collision><origin xyz="{xyz}"/>{geometry}</collision>'
+        out += f'<collision{filt}><origin xyz="{xyz}"/>{geometry}</collision>'
     return out
 
 
@@ -81,11 +86,14 @@ def _joint(spec: JointSpec | None, name: str, parent: str, child: str, xyz: str,
     )
 
 
-def _torso(cfg: HumanoidConfig) -> str:
+def _torso(cfg: HumanoidConfig, filt: BodyFilter) -> str:
     w, d, h = cfg.shoulder_width, cfg.torso_depth, cfg.torso_height
     col = cfg.body_colour
     body = _inertial(20.0, 1.0)
-    body += _geom("box", f'size="{d} {w - 0.04} {h}"', f"0 0 {0.05 - h / 2}", _rgba(col), collide=True)
+    body += _geom(
+        "box", f'size="{d} {w - 0.04} {h}"', f"0 0 {0.05 - h / 2}", _rgba(col), collide=True,
+        filt=filt.attribute("torso"),
+    )
     column = cfg.shoulder_height - h
     body += _geom(
         "cylinder", f'radius="0.07" length="{column}"', f"0 0 {-h - column / 2 + 0.05}",
@@ -94,7 +102,7 @@ def _torso(cfg: HumanoidConfig) -> str:
     return _link("torso", body)
 
 
-def _head(cfg: HumanoidConfig) -> str:
+def _head(cfg: HumanoidConfig, filt: BodyFilter) -> str:
     pan, tilt = NECK
     r, neck = cfg.head_radius, cfg.neck_length
     column = _geom(
@@ -103,7 +111,10 @@ def _head(cfg: HumanoidConfig) -> str:
     )
     out = _link("neck", _inertial(0.3) + column)
     out += _joint(pan, pan.name, "torso", "neck", "0 0 0.05", "0 0 1")
-    head = _geom("sphere", f'radius="{r}"', "0 0 0", _rgba(cfg.head_colour), collide=True)
+    head = _geom(
+        "sphere", f'radius="{r}"', "0 0 0", _rgba(cfg.head_colour), collide=True,
+        filt=filt.attribute("limbs"),
+    )
     out += _link("head", _inertial(1.5, 5e-3) + head)
     out += _joint(tilt, tilt.name, "neck", "head", f"0 0 {neck - 0.05}", "0 1 0")
     eye = _geom("sphere", 'radius="0.012"', "-0.008 0 0", "0.05 0.05 0.05 1", collide=False)
@@ -112,21 +123,26 @@ def _head(cfg: HumanoidConfig) -> str:
     return out
 
 
-def _arm(cfg: HumanoidConfig, side: str) -> str:
+def _arm(cfg: HumanoidConfig, side: str, filt: BodyFilter) -> str:
     s = 1.0 if side == "left" else -1.0
     pitch, roll, yaw, elbow = joint_specs(side)
     l1, l2, hs = cfg.upper_arm, cfg.forearm, cfg.hand_size
-    col = _rgba(cfg.body_colour)
+    col, limbs = _rgba(cfg.body_colour), filt.attribute("limbs")
     out = _link(f"shoulder_{side}", _inertial(0.1, 1e-4))
     out += _joint(pitch, pitch.name, "torso", f"shoulder_{side}", f"0 {s * cfg.shoulder_width / 2} 0", "0 1 0")
     out += _link(f"shoulder_roll_link_{side}", _inertial(0.1, 1e-4))
     out += _joint(roll, roll.name, f"shoulder_{side}", f"shoulder_roll_link_{side}", "0 0 0", "1 0 0")
     upper = _inertial(1.5, 0.01, f"0 0 {-l1 / 2}")
-    upper += _geom("cylinder", f'radius="0.03" length="{l1}"', f"0 0 {-l1 / 2}", col, collide=True)
+    upper += _geom(
+        "cylinder", f'radius="0.03" length="{l1}"', f"0 0 {-l1 / 2}", col, collide=True, filt=limbs
+    )
     out += _link(f"upper_arm_{side}", upper)
     out += _joint(yaw, yaw.name, f"shoulder_roll_link_{side}", f"upper_arm_{side}", "0 0 0", "0 0 1")
     fore = _inertial(1.0, 0.008, f"0 0 {-l2 / 2}")
-    fore += _geom("cylinder", f'radius="0.018" length="{l2 - 0.01}"', f"0 0 {-l2 / 2 + 0.005}", col, collide=True)
+    fore += _geom(
+        "cylinder", f'radius="0.018" length="{l2 - 0.01}"', f"0 0 {-l2 / 2 + 0.005}", col,
+        collide=True, filt=limbs,
+    )
     out += _link(f"forearm_{side}", fore)
     out += _joint(elbow, elbow.name, f"upper_arm_{side}", f"forearm_{side}", f"0 0 {-l1}", "0 1 0")
     hand = _inertial(0.3, 1e-4) + _geom("sphere", f'radius="{hs / 2}"', "0 0 0", _rgba(cfg.hand_colour), collide=True)
@@ -135,9 +151,11 @@ def _arm(cfg: HumanoidConfig, side: str) -> str:
     return out
 
 
-def humanoid_urdf(cfg: HumanoidConfig) -> str:
-    """The URDF text of the humanoid described by ``cfg`` (base link ``torso``)."""
-    parts = [_torso(cfg), _head(cfg), _arm(cfg, "left"), _arm(cfg, "right")]
+def humanoid_urdf(cfg: HumanoidConfig, filt: BodyFilter | None = None) -> str:
+    """The URDF text of the humanoid described by ``cfg`` (base link ``torso``); ``filt``
+    (default slot 0) sets the collision filter bits of its body."""
+    filt = filt if filt is not None else BodyFilter(0)
+    parts = [_torso(cfg, filt), _head(cfg, filt), _arm(cfg, "left", filt), _arm(cfg, "right", filt)]
     return f'<?xml version="1.0"?><robot name="{cfg.name}">{"".join(parts)}</robot>'
 
 

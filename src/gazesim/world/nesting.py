@@ -81,6 +81,7 @@ class WeldManager:
     enabled: bool = True
     welds: dict[str, tuple[str, int]] = field(default_factory=dict)
     _settled: dict[str, int] = field(default_factory=dict)
+    _contents: tuple[tuple, dict] = field(default_factory=lambda: ((), {}))
 
     def direct_container(self, inner: ObjectBody, poses: dict[str, Pose]) -> ObjectBody | None:
         """The smallest cup that contains ``inner``, or None."""
@@ -149,6 +150,23 @@ class WeldManager:
             out += inner
             frontier += inner
         return out
+
+    def contents(self, ids: tuple[str, ...]) -> list[tuple[int, np.ndarray]]:
+        """(index in ``ids``, uids of the cups welded inside it) of each cup of ``ids`` that
+        holds a welded structure; remembered until the welds change."""
+        pairs = tuple(sorted((inner, outer) for inner, (outer, _) in self.welds.items()))
+        if pairs != self._contents[0]:
+            self._contents = (pairs, {})
+        known = self._contents[1].get(ids)
+        if known is None:
+            uid_of = {c.id: c.uid for c in self.cups}
+            known = []
+            for k, sid in enumerate(ids):
+                inside = [uid_of[c] for c in self.structure(sid)[1:]] if sid in uid_of else []
+                if inside:
+                    known.append((k, np.array(inside)))
+            self._contents[1][ids] = known
+        return known
 
     def clear(self) -> None:
         """Forget all welds (the simulation they lived in has been reset)."""

@@ -1,16 +1,26 @@
 """What an agent sees: the stimuli in its field of view and not occluded, with their features.
 
-One ``rayTestBatch`` per call covers every stimulus: ``OCCLUSION_SAMPLES`` rays from the eye to
-points of the stimulus (visible when one of them first hits the stimulus itself, seed 004
-eq. 1) and ``CONTEXT_POINTS`` rays through a ring at ``CONTEXT_SCALE`` times its radius around
-it (the ring's radius scales the stimulus's bounding sphere, so a context ray never
-touches the stimulus itself), perpendicular to the line of sight, whose first hits give the context colours (seed 004
-eq. 2: table top, another object, a hand, or the background when nothing is hit).
+Per stimulus, ``OCCLUSION_SAMPLES`` rays from the eye to points of the stimulus (visible when
+it is in the field of view and one of them first hits the stimulus itself, seed 004 eq. 1) and
+``CONTEXT_POINTS`` rays through a ring at ``CONTEXT_SCALE`` times its radius around it (the
+ring's radius scales the stimulus's bounding sphere, so a context ray never touches the
+stimulus itself), perpendicular to the line of sight, whose first hits give the context
+colours (seed 004 eq. 2: table top, another object, a hand, or the background when nothing is
+hit). The looker's rays pass through its own torso, head and arms (``filters.BodyFilter``).
+
+Rays are most of the cost of a call, so a call casts only those that can change its answer
+(:func:`look`): occlusion rays only for stimuli in the field of view, the first one first and
+the other two only where it missed (the same ``visible`` as casting all three); context rays
+only for the stimuli whose reading is due (:class:`ContextMemory`, every ``CONTEXT_EVERY``-th
+call or when the stimulus or the eye has moved more than ``CONTEXT_MOVE``; the context of a
+resting scene changes slowly). Two ``rayTestBatch`` calls at most, about 35 rays a call in the
+seriation instead of 9 per stimulus.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property, lru_cache
 
 import numpy as np
 import pybullet as p
@@ -21,6 +31,15 @@ CONTEXT_SCALE = 1.3
 CONTEXT_REACH = 0.35
 """How far past the ring a context ray looks before it reports the background, metres."""
 
+CONTEXT_EVERY = 4
+"""A resting stimulus's context colours are reread on every CONTEXT_EVERY-th call, 10 times a
+second at the 40 Hz control rate (see :class:`ContextMemory`); 1 rereads them on every call.
+Measured on the bench seriation: 27% of the readings are made and 0.9% of the reported context
+readings differ from a fresh one; whole-env real-time factor about 1.25x higher."""
+CONTEXT_MOVE = 0.02
+"""With CONTEXT_EVERY > 1: a stimulus's context is also reread when it or the eye has moved
+more than this since its last reading, metres."""
+
 KIND_CODES = {"object": 0, "hand": 1, "agent": 2}
 
 
@@ -28,8 +47,11 @@ KIND_CODES = {"object": 0, "hand": 1, "agent": 2}
 class StimulusSet:
     """The fixed list of stimuli one agent perceives, with their constant features.
 
-    ``kinds`` holds the codes of ``KIND_CODES``; ``targets`` holds the (body uid, link index) a ray must hit for a stimulus to count as
-    seen; ``radii`` and ``half_heights`` size the sample points.
+    ``kinds`` holds the codes of ``KIND_CODES``; ``targets`` holds the (body uid, link index) a
+    ray must hit for a stimulus to count as seen; ``radii`` and ``half_heights`` size the sample
+    points. ``bases`` lists (row, uid, centre offset in the body frame) of the objects and
+    ``links`` (uid, rows, link indices) per robot, so :func:`kinematics` reads each robot's
+    links in one call.
     """
 
     ids: tuple[str, ...]
@@ -39,6 +61,56 @@ class StimulusSet:
     radii: np.ndarray
     half_heights: np.ndarray
     targets: np.ndarray
+    bases: tuple[tuple[int, int, tuple[float, float, float]], ...] = ()
+    links: tuple[tuple[int, tuple[int, ...], tuple[int, ...]], ...] = ()
+
+    @cached_property
+    def reach(self) -> np.ndarray:
+        """How far past its sample point an occlusion ray runs, (n, 1)."""
+        return np.maximum(self.radii[:, None], self.half_heights[:, None])
+
+    @cached_property
+    def half_height_up(self) -> np.ndarray:
+        """Height of the upper sample point above the centre, (n, 1)."""
+        return 0.5 * self.half_heights[:, None]
+
+    @cached_property
+    def side_offset(self) -> np.ndarray:
+        """Sideways offset of the two side sample points, (n, 1)."""
+        return 0.6 * self.radii[:, None]
+
+    @cached_property
+    def ring_radius(self) -> np.ndarray:
+        """Radius of the context ring, (n, 1, 1)."""
+        return (CONTEXT_SCALE * np.hypot(self.radii[:, None], self.half_heights[:, None]))[:, :, None]
+
+
+def kinematics(client: int, s: StimulusSet) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (centres) and linear velocities of a stimulus set, (n, 3) each."""
+    pos: list = [None] * len(s.ids)
+    vel: list = [None] * len(s.ids)
+    for row, uid, off in s.bases:
+        com, q = p.getBasePositionAndOrientation(uid, physicsClientId=client)
+        pos[row] = _offset(com, q, off) if any(off) else com
+        vel[row] = p.getBaseVelocity(uid, physicsClientId=client)[0]
+    for uid, rows, links in s.links:
+        states = p.getLinkStates(
+            uid, links, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=client
+        )
+        for row, st in zip(rows, states, strict=True):
+            pos[row], vel[row] = st[4], st[6]
+    return np.array(pos, dtype=float), np.array(vel, dtype=float)
+
+
+def _offset(com: tuple, q: tuple, off: tuple[float, float, float]) -> tuple[float, float, float]:
+    """``com + quat_to_matrix(q) @ off`` in plain floats (the same products and sums)."""
+    x, y, z, w = q
+    ox, oy, oz = off
+    return (
+        com[0] + ((1 - 2 * (y * y + z * z)) * ox + 2 * (x * y - z * w) * oy + 2 * (x * z + y * w) * oz),
+        com[1] + (2 * (x * y + z * w) * ox + (1 - 2 * (x * x + z * z)) * oy + 2 * (y * z - x * w) * oz),
+        com[2] + (2 * (x * z - y * w) * ox + 2 * (y * z + x * w) * oy + (1 - 2 * (x * x + y * y)) * oz),
+    )
 
 
 def _frame(directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -46,52 +118,173 @@ def _frame(directions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     dx, dy, dz = directions[:, 0], directions[:, 1], directions[:, 2]
     norm = np.hypot(dx, dy)
     ok = norm > 1e-6
-    safe = np.where(ok, norm, 1.0)
     # side = d x z (horizontal); up = side x d
-    sx, sy = np.where(ok, dy / safe, 0.0), np.where(ok, -dx / safe, 1.0)
-    side = np.stack([sx, sy, np.zeros_like(sx)], axis=1)
-    up = np.stack([sy * dz, -sx * dz, sx * dy - sy * dx], axis=1)
+    if ok.all():
+        sx, sy = dy / norm, -dx / norm
+    else:
+        safe = np.where(ok, norm, 1.0)
+        sx, sy = np.where(ok, dy / safe, 0.0), np.where(ok, -dx / safe, 1.0)
+    side, up = np.empty_like(directions), np.empty_like(directions)
+    side[:, 0], side[:, 1], side[:, 2] = sx, sy, 0.0
+    up[:, 0], up[:, 1], up[:, 2] = sy * dz, -sx * dz, sx * dy - sy * dx
     return side, up
 
 
-def ray_plan(
-    eye: np.ndarray, positions: np.ndarray, stimuli: StimulusSet
-) -> tuple[np.ndarray, np.ndarray]:
-    """Start and end points of every ray: per stimulus, the occlusion rays then the context rays."""
+_ANGLES = np.arange(CONTEXT_POINTS) * (2.0 * np.pi / CONTEXT_POINTS)
+_COS, _SIN = np.cos(_ANGLES)[None, :, None], np.sin(_ANGLES)[None, :, None]
+
+
+def sight_lines(eye: np.ndarray, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Vectors from the eye to the stimuli (n, 3) and their lengths (n,)."""
     delta = positions - eye
-    dist = np.maximum(np.linalg.norm(delta, axis=1, keepdims=True), 1e-6)
-    d = delta / dist
+    return delta, np.sqrt(np.add.reduce(delta * delta, axis=1))
+
+
+def ray_plan(
+    eye: np.ndarray, positions: np.ndarray, stimuli: StimulusSet, context_rows: np.ndarray | None = None,
+    lines: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """End points of the rays from ``eye``: the ``OCCLUSION_SAMPLES`` occlusion rays of every
+    stimulus, (n, 3, 3), and the ``CONTEXT_POINTS`` context rays of the stimuli in
+    ``context_rows`` (default: all), (m * 6, 3), stimulus by stimulus. ``lines`` are the
+    :func:`sight_lines`, if already known."""
+    delta, norm = lines if lines is not None else sight_lines(eye, positions)
+    d = delta / np.maximum(norm, 1e-6)[:, None]
     side, up = _frame(d)
-    r = stimuli.radii[:, None]
-    hh = stimuli.half_heights[:, None]
-    samples = np.stack(
-        [positions + 0.5 * hh * up, positions + 0.6 * r * side, positions - 0.6 * r * side], axis=1
+    occ = np.empty((len(positions), 3, 3))
+    occ[:, 0] = positions + stimuli.half_height_up * up
+    r_side = stimuli.side_offset * side
+    occ[:, 1] = positions + r_side
+    occ[:, 2] = positions - r_side
+    occ += (d * stimuli.reach)[:, None, :]
+    rows = slice(None) if context_rows is None else context_rows
+    ring = (_COS * side[rows, None, :] + _SIN * up[rows, None, :]) * stimuli.ring_radius[rows]
+    through = positions[rows, None, :] + ring - eye
+    length = np.sqrt(np.add.reduce(through * through, axis=2, keepdims=True))
+    ends_ctx = (eye + through * (1.0 + CONTEXT_REACH / length)).reshape(-1, 3)
+    return occ, ends_ctx
+
+
+def cast(
+    client: int, eye: np.ndarray, ends: np.ndarray, mask: int = -1, *, positions: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """One batched ray test from ``eye`` to each of ``ends``: hit body uids, hit link indices
+    and (if ``positions``) hit positions.
+
+    Rays pass through bodies whose collision filter group shares no bit with ``mask``.
+    """
+    if not len(ends):
+        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 3)) if positions else None
+    hits = p.rayTestBatch(
+        [eye.tolist()] * len(ends), ends.tolist(), numThreads=1, collisionFilterMask=mask,
+        physicsClientId=client,
     )
-    ends_occ = samples + (d * np.maximum(r, hh))[:, None, :]
-    angles = np.arange(CONTEXT_POINTS) * (2.0 * np.pi / CONTEXT_POINTS)
-    ring = (
-        np.cos(angles)[None, :, None] * side[:, None, :]
-        + np.sin(angles)[None, :, None] * up[:, None, :]
-    ) * (CONTEXT_SCALE * np.hypot(r, hh))[:, :, None]
-    through = positions[:, None, :] + ring - eye
-    length = np.linalg.norm(through, axis=2, keepdims=True)
-    ends_ctx = eye + through * (1.0 + CONTEXT_REACH / length)
-    ends = np.concatenate([ends_occ, ends_ctx], axis=1).reshape(-1, 3)
-    starts = np.broadcast_to(eye, ends.shape)
-    return starts, ends
-
-
-def cast(client: int, starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """One batched ray test: hit body uids, hit link indices and hit positions."""
-    hits = p.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1, physicsClientId=client)
-    uids = np.fromiter((h[0] for h in hits), dtype=np.int64, count=len(hits))
-    links = np.fromiter((h[1] for h in hits), dtype=np.int64, count=len(hits))
-    where = np.array([h[3] for h in hits], dtype=float).reshape(-1, 3)
+    uids = np.array([h[0] for h in hits], dtype=np.int64)
+    links = np.array([h[1] for h in hits], dtype=np.int64)
+    where = np.array([h[3] for h in hits], dtype=float) if positions else None
     return uids, links, where
 
 
-def in_field_of_view(eye: np.ndarray, forward: np.ndarray, positions: np.ndarray, fov_deg: float) -> np.ndarray:
-    """True where the direction to a stimulus is within half the field of view of ``forward``."""
-    delta = positions - eye
-    cos = delta @ forward / np.maximum(np.linalg.norm(delta, axis=1), 1e-9)
-    return cos >= np.cos(np.radians(fov_deg) / 2.0)
+def look(
+    client: int, eye: np.ndarray, ends_occ: np.ndarray, ends_ctx: np.ndarray, in_view: np.ndarray,
+    targets: np.ndarray, mask: int, *, positions: bool,
+) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray | None]]:
+    """Cast one call's rays; returns the occlusion hits' uids (n, 3), which of them hit their
+    stimulus (n, 3), and the context rays' (uids, links, positions).
+
+    Only the stimuli ``in_view`` are tested for occlusion (the others are not visible
+    anyway), and in two batches: their first occlusion ray together with the context rays,
+    then the other occlusion rays of those the first one missed, since one ray meeting a
+    stimulus is enough to see it. Rays not cast report uid -1 and no hit.
+    """
+    n, k = ends_occ.shape[:2]
+    first = np.flatnonzero(in_view)
+    batch = np.concatenate([ends_occ[first, 0], ends_ctx])
+    uids, links, where = cast(client, eye, batch, mask, positions=positions)
+    hit_u, hit_l = np.full((n, k), -1, np.int64), np.full((n, k), -1, np.int64)
+    hit_u[first, 0], hit_l[first, 0] = uids[: len(first)], links[: len(first)]
+    seen = (hit_u == targets[:, :1]) & (hit_l == targets[:, 1:])
+    again = first[~seen[first, 0]]
+    if len(again) and k > 1:
+        u2, l2, _ = cast(client, eye, ends_occ[again, 1:].reshape(-1, 3), mask, positions=False)
+        hit_u[again, 1:], hit_l[again, 1:] = u2.reshape(-1, k - 1), l2.reshape(-1, k - 1)
+        seen[again, 1:] = (hit_u[again, 1:] == targets[again, :1]) & (hit_l[again, 1:] == targets[again, 1:])
+    rest = slice(len(first), None)
+    return hit_u, seen, (uids[rest], links[rest], where[rest] if where is not None else None)
+
+
+def colour_lookup(colours: dict[tuple[int, int], np.ndarray], background: np.ndarray) -> np.ndarray:
+    """A dense (uid + 1, link + 1) -> RGB table of ``colours``, ``background`` elsewhere (row 0
+    is "no hit", uid -1)."""
+    shape = (max(u for u, _ in colours) + 2, max(k for _, k in colours) + 2, 3)
+    table = np.empty(shape)
+    table[:] = background
+    for (u, k), rgb in colours.items():
+        table[u + 1, k + 1] = rgb
+    return table
+
+
+def hit_colours(table: np.ndarray, uids: np.ndarray, links: np.ndarray) -> np.ndarray:
+    """Colours of the first hits (background for misses and unknown bodies)."""
+    u, k = uids + 1, links + 1
+    known = (u < table.shape[0]) & (k < table.shape[1])
+    if not known.all():
+        u, k = np.where(known, u, 0), np.where(known, k, 0)
+    return table[u, k]
+
+
+def in_field_of_view(
+    eye: np.ndarray, forward: np.ndarray, positions: np.ndarray, fov_deg: float,
+    lines: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
+    """True where the direction to a stimulus is within half the field of view of ``forward``
+    (``lines``: the :func:`sight_lines`, if already known)."""
+    delta, norm = lines if lines is not None else sight_lines(eye, positions)
+    cos = delta @ forward / np.maximum(norm, 1e-9)
+    return cos >= _half_angle_cos(fov_deg)
+
+
+@lru_cache(maxsize=16)
+def _half_angle_cos(fov_deg: float) -> float:
+    return float(np.cos(np.radians(fov_deg) / 2.0))
+
+
+class ContextMemory:
+    """The context colours one agent last read for each of its stimuli, and when to reread them.
+
+    With ``every`` = 1 every call reads every context. With ``every`` = k > 1 a stimulus's
+    context is reread on every k-th call (stimulus j on the calls c with (c + j) % k = 0, so
+    the rereading is spread evenly over the calls), on any call where it or the eye has moved
+    more than ``move`` metres since its last reading, and on the first call; in between the
+    last reading is reported. Deterministic: the same calls give the same readings.
+    """
+
+    def __init__(self, n: int, every: int = 1, move: float = 0.0) -> None:
+        self.every, self.move = int(every), float(move)
+        self.colours = np.zeros((n, CONTEXT_POINTS, 3))
+        self._eye = np.full((n, 3), np.inf)
+        self._at = np.full((n, 3), np.inf)
+        self._calls = 0
+        self._turns = [(c + np.arange(n)) % max(self.every, 1) == 0 for c in range(max(self.every, 1))]
+
+    def due(self, eye: np.ndarray, positions: np.ndarray) -> np.ndarray | None:
+        """Rows whose context is read on this call (None: all of them)."""
+        if self.every <= 1:
+            return None
+        limit = self.move * self.move
+        moved, eye_moved = positions - self._at, eye - self._eye
+        moved = np.add.reduce(moved * moved, axis=1) > limit
+        eye_moved = np.add.reduce(eye_moved * eye_moved, axis=1) > limit
+        return np.flatnonzero(self._turns[self._calls % self.every] | moved | eye_moved)
+
+    def store(
+        self, rows: np.ndarray | None, colours: np.ndarray, eye: np.ndarray, positions: np.ndarray
+    ) -> np.ndarray:
+        """Keep the readings of ``rows`` and return every stimulus's context colours (a copy)."""
+        self._calls += 1
+        if rows is None:
+            return colours
+        self.colours[rows] = colours
+        self._eye[rows] = eye
+        self._at[rows] = positions[rows]
+        return self.colours.copy()

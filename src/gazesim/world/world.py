@@ -27,6 +27,18 @@ log = logging.getLogger(__name__)
 
 Kind = Literal["object", "hand", "agent"]
 
+CONTACT_THRESHOLD = 0.01
+"""Bullet's contact breaking threshold, metres (pybullet's default: 0.02).
+
+Bodies closer than this get (speculative) contact points, and every body's broadphase box is
+grown by it. With 2 cm the boxes of a robot's resting forearm and of the cups beside it
+overlap, which puts the cups in the robot's simulation island, so they never sleep, and every
+ray meets more boxes: 1 cm makes a physics step about 17% cheaper. It stays well above what
+anything moves in a step (the hit's 0.7 m/s peak is 3 mm); at 5 mm one seed's hit sent the
+ball 26 cm instead of 16. pybullet keeps it in one variable per process, so every World sets
+the same value.
+"""
+
 
 class World:
     """A gazesim scene in its own pybullet client.
@@ -57,10 +69,13 @@ class World:
         p.setGravity(0.0, 0.0, cfg.gravity, physicsClientId=c)
         p.setPhysicsEngineParameter(
             fixedTimeStep=1.0 / cfg.physics_hz, numSolverIterations=cfg.solver_iterations,
-            deterministicOverlappingPairs=1, physicsClientId=c,
+            deterministicOverlappingPairs=1, contactBreakingThreshold=CONTACT_THRESHOLD,
+            physicsClientId=c,
         )
         self._steps = 0
-        self.floor_uid = bodies.build_floor(c, cfg.floor_colour)
+        on_floor = cfg.wheeled_robot is not None or any(b.surface == "floor" for b in cfg.blocks)
+        on_floor = on_floor or (cfg.ball is not None and cfg.ball.surface == "floor")
+        self.floor_uid = bodies.build_floor(c, cfg.floor_colour, plane=on_floor)
         self.table_uid = bodies.build_table(c, cfg.table)
         top = cfg.table.height
         objs = [bodies.build_cup(c, cup, top) for cup in cfg.cups]
@@ -77,13 +92,15 @@ class World:
             for h in self._humanoids.values():
                 h.setup()
         else:
-            self._humanoids = {h.name: Humanoid(c, h, self) for h in cfg.humanoids}
+            self._humanoids = {h.name: Humanoid(c, h, self, k) for k, h in enumerate(cfg.humanoids)}
         if cfg.wheeled_robot is not None:
             self.wheeled_robot = WheeledRobot(c, cfg.wheeled_robot)
         cups = [o for o in objs if o.shape == "cup"]
         self.welds = WeldManager(c, cups, enabled=cfg.weld_nested)
         self._colours = self._colour_table()
+        self._colour_lut = perception.colour_lookup(self._colours, np.array(cfg.background_colour, dtype=float))
         self._stimulus_sets: dict[tuple[str, bool], perception.StimulusSet] = {}
+        self._contexts: dict[tuple[str, bool], perception.ContextMemory] = {}
 
     def _colour_table(self) -> dict[tuple[int, int], np.ndarray]:
         table: dict[tuple[int, int], np.ndarray] = {
@@ -346,22 +363,27 @@ class World:
             if h.name != agent_name or own_hands:
                 ids += list(h.hand_ids)
         ids += [h.name for h in self._humanoids.values() if h.name != agent_name]
-        kinds, radii, heights, targets = [], [], [], []
-        for sid in ids:
+        kinds, radii, heights, targets, bases = [], [], [], [], []
+        links: dict[int, list[tuple[int, int]]] = {}
+        for row, sid in enumerate(ids):
             kind, thing, link = self._resolve(sid)
             kinds.append(perception.KIND_CODES[kind])
             if kind == "object":
                 radii.append(thing.radius)
                 heights.append(max(thing.height / 2, 0.005))
+                bases.append((row, thing.uid, tuple(float(v) for v in thing.com_to_centre)))
             else:
                 r = thing.cfg.hand_size / 2 if kind == "hand" else thing.cfg.head_radius
                 radii.append(r)
                 heights.append(r)
+                links.setdefault(thing.uid, []).append((row, link))
             targets.append((thing.uid, link))
         return perception.StimulusSet(
             ids=tuple(ids), kinds=np.array(kinds, dtype=np.int8),
             colours=np.array([self.colour(i) for i in ids]), sizes=np.array([self.size(i) for i in ids]),
             radii=np.array(radii), half_heights=np.array(heights), targets=np.array(targets),
+            bases=tuple(bases),
+            links=tuple((u, tuple(r for r, _ in rl), tuple(k for _, k in rl)) for u, rl in links.items()),
         )
 
     def perceive(self, agent_name: str, *, include_own_hands: bool = False) -> dict[str, Any]:
@@ -370,87 +392,62 @@ class World:
         Returns a dict with ``ids``, ``kinds`` (int8), ``positions``, ``velocities``,
         ``colours``, ``context_colours`` (n, 6, 3), ``sizes`` and ``visible``; n is constant
         for an agent. Invisible stimuli keep their true features; ``visible`` says which are
-        seen (field of view and occlusion, seed 004 eq. 1).
+        seen (field of view and occlusion, seed 004 eq. 1). The context colours are reread
+        as :data:`perception.CONTEXT_EVERY` says (see :class:`perception.ContextMemory`).
         """
         h = self.humanoid(agent_name)
         s = self._stimulus_set(agent_name, include_own_hands)
-        positions, velocities = self._kinematics(s)
+        memory = self._context_memory(agent_name, include_own_hands, len(s.ids))
+        positions, velocities = perception.kinematics(self._client, s)
         eye, forward = h.eye_pose()
-        starts, ends = perception.ray_plan(eye, positions, s)
-        uids, links, where = perception.cast(self._client, starts, ends)
-        self._see_past_own_body(h, starts, ends, uids, links, where)
-        per = perception.OCCLUSION_SAMPLES + perception.CONTEXT_POINTS
-        uids, links = uids.reshape(-1, per), links.reshape(-1, per)
-        occ = perception.OCCLUSION_SAMPLES
-        seen = (uids[:, :occ] == s.targets[:, :1]) & (links[:, :occ] == s.targets[:, 1:])
-        self._see_nested_structures(s, uids[:, :occ], seen)
-        fov = perception.in_field_of_view(eye, forward, positions, h.cfg.fov_deg)
-        context = self._hit_colours(uids[:, occ:], links[:, occ:], where.reshape(-1, per, 3)[:, occ:])
+        lines = perception.sight_lines(eye, positions)
+        fov = perception.in_field_of_view(eye, forward, positions, h.cfg.fov_deg, lines)
+        rows = memory.due(eye, positions)
+        ends_occ, ends_ctx = perception.ray_plan(eye, positions, s, rows, lines)
+        pedestal = self.config.pedestal is not None
+        hits, seen, (uids, links, where) = perception.look(
+            self._client, eye, ends_occ, ends_ctx, fov, s.targets, self._see_past_own_body(h),
+            positions=pedestal,
+        )
+        self._see_nested_structures(s, hits, seen)
+        context = self._hit_colours(uids, links, where)
+        context = memory.store(rows, context.reshape(-1, perception.CONTEXT_POINTS, 3), eye, positions)
         return {
             "ids": s.ids, "kinds": s.kinds.copy(), "positions": positions, "velocities": velocities,
             "colours": s.colours.copy(), "context_colours": context, "sizes": s.sizes.copy(),
             "visible": fov & seen.any(axis=1),
         }
 
+    def _context_memory(self, agent_name: str, own_hands: bool, n: int) -> perception.ContextMemory:
+        key = (agent_name, own_hands)
+        if key not in self._contexts:
+            self._contexts[key] = perception.ContextMemory(n, perception.CONTEXT_EVERY, perception.CONTEXT_MOVE)
+        return self._contexts[key]
+
     def _see_nested_structures(self, s: perception.StimulusSet, hits: np.ndarray, seen: np.ndarray) -> None:
         """A cup with cups welded inside it is seen when a ray meets its contents: from above,
         the inner cups fill the view of the outer one's mouth (updates ``seen`` in place)."""
-        if not self.welds.welds:
-            return
-        uid_of = {c.id: c.uid for c in self.welds.cups}
-        for k, sid in enumerate(s.ids):
-            if sid in uid_of and not seen[k].any():
-                inside = [uid_of[c] for c in self.welds.structure(sid)[1:]]
-                if inside:
-                    seen[k] |= np.isin(hits[k], inside)
+        if self.welds.welds:
+            for k, inside in self.welds.contents(s.ids):
+                if not seen[k].any():
+                    seen[k] |= (hits[k][:, None] == inside[None, :]).any(axis=1)
 
-    def _see_past_own_body(
-        self, h: Humanoid, starts: np.ndarray, ends: np.ndarray,
-        uids: np.ndarray, links: np.ndarray, where: np.ndarray,
-    ) -> None:
-        """Recast, in place, the rays that first hit the looker's own torso, neck or head.
+    @staticmethod
+    def _see_past_own_body(h: Humanoid) -> int:
+        """The collision filter mask of ``h``'s eye rays: they pass through its own torso,
+        head and arms.
 
         The eye sits on a head above a deep torso; looking down at a near cup its rays graze
         the chest edge, which a person would see past by leaning. The body is transparent to
-        its own eyes; its hands still occlude.
+        its own eyes; its hands still occlude. Done with collision filter bits (the robot's
+        body links have their own group, see ``gazesim.world.filters``) in the one ray
+        batch, with no change to which bodies touch which.
         """
-        hands = list(h.hand_link.values())
-        own = np.flatnonzero((uids == h.uid) & ~np.isin(links, hands))
-        if not len(own):
-            return
-        direction = ends[own] - starts[own]
-        direction /= np.maximum(np.linalg.norm(direction, axis=1, keepdims=True), 1e-9)
-        u2, l2, w2 = perception.cast(self._client, where[own] + 0.002 * direction, ends[own])
-        uids[own], links[own], where[own] = u2, l2, w2
+        return h.body_filter.ray_mask
 
-    def _kinematics(self, s: perception.StimulusSet) -> tuple[np.ndarray, np.ndarray]:
-        """Positions and velocities of a stimulus set, with one pybullet call per body."""
-        c = self._client
-        pos, vel = np.empty((len(s.ids), 3)), np.empty((len(s.ids), 3))
-        links: dict[int, list[tuple[int, int]]] = {}
-        for k, (uid, link) in enumerate(s.targets):
-            if link < 0:
-                com, quat = p.getBasePositionAndOrientation(int(uid), physicsClientId=c)
-                off = self._objects[s.ids[k]].com_to_centre
-                pos[k] = np.array(com) + (quat_to_matrix(quat) @ off if any(off) else 0.0)
-                vel[k] = p.getBaseVelocity(int(uid), physicsClientId=c)[0]
-            else:
-                links.setdefault(int(uid), []).append((k, int(link)))
-        for uid, pairs in links.items():
-            states = p.getLinkStates(
-                uid, [link for _, link in pairs], computeLinkVelocity=1,
-                computeForwardKinematics=1, physicsClientId=c,
-            )
-            for (k, _), st in zip(pairs, states, strict=True):
-                pos[k], vel[k] = st[4], st[6]
-        return pos, vel
-
-    def _hit_colours(self, uids: np.ndarray, links: np.ndarray, where: np.ndarray) -> np.ndarray:
-        background = np.array(self.config.background_colour, dtype=float)
-        get = self._colours.get
-        flat = [get((u, k), background) for u, k in zip(uids.ravel().tolist(), links.ravel().tolist())]
-        out = np.array(flat).reshape(uids.shape + (3,))
-        if self.config.pedestal is not None:
+    def _hit_colours(self, uids: np.ndarray, links: np.ndarray, where: np.ndarray | None) -> np.ndarray:
+        out = perception.hit_colours(self._colour_lut, uids, links)
+        if self.config.pedestal is not None and where is not None:
             ped = self._objects[self.config.pedestal.id]
             side = (uids == ped.uid) & (where[..., 2] < self._pedestal_top() - 0.003)
             out[side] = self.config.pedestal.colour
