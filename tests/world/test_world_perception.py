@@ -76,3 +76,14 @@ def test_camera_images(world: World) -> None:
     assert "cup3" in {labels.get(int(u)) for u in np.unique(seg)}
     scene = world.scene_image(80, 60)
     assert scene.shape == (60, 80, 3) and scene.dtype == np.uint8 and scene.std() > 0
+
+
+def test_the_eye_sees_past_its_own_chest_to_a_near_cup(world: World) -> None:
+    # looking steeply down at the nearest cup, the rays graze the looker's own torso: it is
+    # transparent to its own eyes (before, cup1 flickered out of view on every other tick)
+    seen = []
+    for _ in range(6):
+        _look(world, "demonstrator", world.position("cup1"), ticks=4)
+        out = world.perceive("demonstrator", include_own_hands=True)
+        seen.append(bool(out["visible"][out["ids"].index("cup1")]))
+    assert all(seen)
