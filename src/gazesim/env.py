@@ -23,7 +23,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils.conversions import parallel_to_aec, parallel_to_aec_wrapper
 
 from gazesim.episode import Episode
-from gazesim.scenarios import Scenario, ScenarioError, load_scenario, resolve
+from gazesim.scenarios import Scenario, load_scenario, resolve
 from gazesim.scenarios.loader import apply_overrides
 
 __all__ = ["GazeSimEnv", "env", "parallel_env", "raw_env"]
@@ -179,11 +179,13 @@ def parallel_env(
 
     ``overrides`` are scenario fields merged in before the condition (e.g.
     ``timing={"demonstration_s": 10}``).
+
+    Raises
+    ------
+    ScenarioError
+        An unknown scenario or condition, or an override that fails validation.
     """
-    try:
-        resolved = _build(scenario, condition, seed, overrides)
-    except ScenarioError:
-        raise
+    resolved = _build(scenario, condition, seed, overrides)
     return GazeSimEnv(resolved, render_mode=render_mode, max_cycles=max_cycles)
 
 

@@ -375,6 +375,7 @@ class Episode:
                 "target": target if isinstance(target, str) else None,
                 "status": status.name.lower(),
                 "remaining": max(float(remaining), 0.0),
+                "hand": state.command[1] if state.command is not None else None,
             },
             "events": [(float(t), k, h, o) for t, k, h, o in state.new_events],
             "utterances": [(float(t), w, o) for t, w, o in self.utterances if self.t - t < 1.0 / self.hz + 1e-9],
@@ -384,10 +385,16 @@ class Episode:
         return np.concatenate([self.world.position(o) for o in self.objects]).astype(np.float32)
 
     def log_live(self, stream: Any) -> None:
+        """Stream this tick's gaze targets and rays to a live rerun viewer."""
+        import rerun as rr
+
         stream.set_time("sim_time", duration=self.t)
         for name, state in self.agents.items():
-            if state.fixation is not None and state.fixation.index >= 0:
-                stream.log(f"agents/{name}/target", __import__("rerun").TextLog(state.fixation.target))
+            fix = state.fixation
+            if fix is not None and fix.index >= 0:
+                eye = self.world.humanoid(name).eye_pose()[0]
+                stream.log(f"agents/{name}/gaze", rr.Arrows3D(origins=[eye], vectors=[np.asarray(fix.point) - eye]))
+                stream.log(f"attention/{name}/target", rr.TextLog(fix.target))
 
 
 def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | None:

@@ -31,10 +31,12 @@ def run(condition: str, seed: int = 0, stage: str | None = None):
     observations, infos = env.reset(seed=seed)
     for name, policy in policies.items():
         policy.reset(env.episode.policy_rng(name))
-    static_ticks = []
+    static_ticks, acting_hand = [], {}
     while env.agents:
         actions = {a: policies[a].act(observations[a], infos[a]) for a in env.agents}
         observations, _, _, _, infos = env.step(actions)
+        hand = infos["demonstrator"]["motor"]["hand"]
+        acting_hand[env.episode.tick] = f"demonstrator.hand.{hand}" if hand else None
         world = env.episode.world
         speeds = [np.linalg.norm(world.velocity(s)) for s in (*CUPS, *DEMO_HANDS)]
         if env.episode.part == 0 and max(speeds) < 0.02:
@@ -42,7 +44,11 @@ def run(condition: str, seed: int = 0, stage: str | None = None):
     summary = summarise(env.episode, policies)
     rows = list(env.episode.rows)
     env.close()
+    run.acting_hand[(condition, seed, stage)] = acting_hand
     return summary, rows, static_ticks
+
+
+run.acting_hand = {}
 
 
 def demonstration_rows(rows, agent):
@@ -115,6 +121,7 @@ def test_demonstrator_gaze_leads_its_hand_and_stays_on_the_task():
     values = [x["lead_s"] for x in leads]
     assert all(v is not None for v in values), leads
     assert 0.3 <= float(np.mean(values)) <= 0.6 and min(values) > 0.0
+    hand = run.acting_hand[("gaze", 0, None)]
     mine = demonstration_rows(rows, "demonstrator")
-    on_task = [r[7] in CUPS or r[7] in DEMO_HANDS for r in mine]
+    on_task = [r[7] in CUPS or r[7] == hand.get(r[4]) for r in mine]  # task's cups, acting hand
     assert np.mean(on_task) >= 0.9
