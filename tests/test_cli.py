@@ -70,6 +70,7 @@ def test_user_mistakes_exit_2_without_traceback(tmp_path, args, expected):
     assert result.returncode == 2, result.stderr
     assert expected in result.stderr
     assert "Traceback" not in result.stderr + result.stdout
+    assert "pybullet build time" not in result.stderr  # the message is the only output
 
 
 def test_validate_reports_field_and_exit_status(tmp_path, short_file):

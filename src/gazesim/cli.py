@@ -13,6 +13,7 @@ from typing import Annotated, Optional
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -32,7 +33,7 @@ class UserError(Exception):
 
 
 def _fail(message: str) -> None:
-    errors.print(f"[bold red]error:[/] {message}", highlight=False, markup=True, soft_wrap=True)
+    errors.print(f"[bold red]error:[/] {escape(message)}", highlight=False, markup=True, soft_wrap=True)
     raise typer.Exit(code=2)
 
 
@@ -42,7 +43,7 @@ def scenarios_cmd() -> None:
     from gazesim.scenarios import describe_builtins
 
     for name, line in describe_builtins():
-        console.print(f"[bold]{name:<18}[/] {line}", highlight=False)
+        console.print(f"[bold]{name:<18}[/] {escape(line)}", highlight=False)
 
 
 @app.command("validate")
@@ -55,7 +56,7 @@ def validate_cmd(files: Annotated[list[str], typer.Argument(help="scenario files
         try:
             scenario = load_scenario(ref)
         except ScenarioError as exc:
-            errors.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+            errors.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
             bad += 1
             continue
         console.print(f"{ref}: ok ({scenario.name}: {len(scenario.conditions)} conditions, seeds {scenario.seeds})", highlight=False)
@@ -121,7 +122,8 @@ def _print_results(results) -> None:
     for column in ("scenario", "condition", "seed", "folder", "outcome"):
         table.add_column(column)
     for r in results:
-        table.add_row(r.scenario, r.condition, str(r.seed), str(r.path), r.headline if r.ok else f"[red]{r.headline}[/]")
+        headline = escape(r.headline)
+        table.add_row(r.scenario, r.condition, str(r.seed), str(r.path), headline if r.ok else f"[red]{headline}[/]")
     console.print(table)
 
 

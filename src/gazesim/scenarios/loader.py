@@ -48,8 +48,14 @@ def describe_builtins() -> list[tuple[str, str]]:
     out = []
     for name in builtin_names():
         scenario = load_scenario(name)
-        out.append((name, scenario.description.strip().splitlines()[0] if scenario.description else ""))
+        out.append((name, _one_line(scenario.description)))
     return out
+
+
+def _one_line(text: str, width: int = 90) -> str:
+    """The first sentence of a description, cut to ``width`` characters."""
+    first = " ".join(text.split()).split(": ")[0].split(". ")[0]
+    return first if len(first) <= width else first[: width - 1] + "…"
 
 
 def _read_text(ref: str | Path) -> tuple[str, str]:

@@ -4,7 +4,11 @@ The :class:`World` owns one pybullet client in DIRECT mode and answers named que
 the scene; :mod:`gazesim.world.config` holds the validated scene description.
 """
 
-from gazesim.world.config import (
+from gazesim.world._quiet import import_pybullet
+
+import_pybullet()  # before any module below imports it: no banner on stdout
+
+from gazesim.world.config import (  # noqa: E402
     BallConfig,
     BlockConfig,
     CupConfig,
@@ -16,9 +20,9 @@ from gazesim.world.config import (
     mirrored,
     standard_scene,
 )
-from gazesim.world.humanoid import GRASP_TOLERANCE, Humanoid
-from gazesim.world.wheeled import WheeledRobot
-from gazesim.world.world import World
+from gazesim.world.humanoid import GRASP_TOLERANCE, Humanoid  # noqa: E402
+from gazesim.world.wheeled import WheeledRobot  # noqa: E402
+from gazesim.world.world import World  # noqa: E402
 
 __all__ = [
     "GRASP_TOLERANCE",
