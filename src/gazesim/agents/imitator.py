@@ -92,6 +92,7 @@ class ImitatorPolicy:
         self.waiting_since: float | None = None
         self.unattended: list[Goal] = []
         self.scanned: set[int] = set()
+        self._last_watched: tuple[float, dict[str, Any]] | None = None
 
     # watching --------------------------------------------------------------------------------
 
@@ -102,7 +103,11 @@ class ImitatorPolicy:
         part = int(obs["part"])
         if part < 2:
             self.watcher.observe(self.t, self.period, obs)
+            self._last_watched = (self.t, obs)
             return action(self.spaces, table_half=self.table_half)
+        if self._last_watched is not None:
+            self.watcher.flush(*self._last_watched)
+            self._last_watched = None
         if not self.reproduce:
             return action(self.spaces, table_half=self.table_half, finish=True)
         return self._reproduce(obs, info)

@@ -149,6 +149,13 @@ class Watcher:
         if kind == "release":
             self._close_segment(t, obs, indices)
 
+    def flush(self, t: float, obs: dict) -> None:
+        """End of watching: a carry whose objects are still settling when the demonstration
+        ends is closed where they lie."""
+        if self.detector.carried:
+            carried, self.detector.carried = self.detector.carried, []
+            self._close_segment(t, obs, carried)
+
     def _feature(self, obs: dict, i: int) -> np.ndarray:
         features = object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
         self._features[self.stimuli[i]] = features
