@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from gazesim.agents.motor import MotorController, MotorSchema, MotorStatus
-from gazesim.agents.tasks import TaskProgram, arrangement, nested_in_order, structure_of
+from gazesim.agents.tasks import TaskProgram, arrangement, container_of, nested_in_order, structure_of
 from gazesim.attention import AttentionSystem, Fixation, Stimuli, TopDown
 from gazesim.scenarios import Role, Scenario
 from gazesim.spaces import SCHEMAS, AgentSpaces, build_spaces
@@ -214,14 +214,8 @@ class Episode:
                 state.actions.append({"acting": obj, "structure": structure_of(self.world, obj), "target": None})
             elif kind == "release" and obj is not None and state.actions:
                 # the cup it was placed into (what the agent did), else where it came to lie
-                state.actions[-1]["target"] = state.place_target or self._container_of(obj)
+                state.actions[-1]["target"] = state.place_target or container_of(self.world, obj)
                 state.place_target = None
-
-    def _container_of(self, obj: str) -> str | None:
-        holders = [o for o in self.objects if o != obj and self.world.contains(o, obj)]
-        if not holders:
-            return None
-        return min(holders, key=lambda o: self.world.size(o))
 
     # parts of the episode --------------------------------------------------------------------
 

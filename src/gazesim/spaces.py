@@ -12,11 +12,11 @@ import numpy as np
 from gymnasium import spaces
 
 from gazesim.agents.motor import MotorSchema
+from gazesim.attention import CONTEXT_POINTS
 
 __all__ = ["AgentSpaces", "SCHEMAS", "build_spaces"]
 
 SCHEMAS: tuple[MotorSchema, ...] = tuple(MotorSchema)
-N_CONTEXT = 6
 N_KINDS = 4
 
 
@@ -37,7 +37,7 @@ def _observation_space(n: int, n_joints: int, n_steps: int) -> spaces.Dict:
             "positions": spaces.Box(-inf, inf, (n, 3), np.float32),
             "velocities": spaces.Box(-inf, inf, (n, 3), np.float32),
             "colours": spaces.Box(0.0, 1.0, (n, 3), np.float32),
-            "context_colours": spaces.Box(0.0, 1.0, (n, N_CONTEXT, 3), np.float32),
+            "context_colours": spaces.Box(0.0, 1.0, (n, CONTEXT_POINTS, 3), np.float32),
             "sizes": spaces.Box(0.0, inf, (n,), np.float32),
             "kinds": spaces.MultiDiscrete(np.full(n, N_KINDS)),
             "visible": spaces.MultiBinary(n),

@@ -87,7 +87,6 @@ class ImitatorPolicy:
         self.current: Goal | None = None
         self.completed: list[Goal] = []
         self.recovered: list[Segment] = []
-        self.placed: set[str] = set()
         self.idle_since: float | None = None
         self.waiting_since: float | None = None
         self.unattended: list[Goal] = []
@@ -127,7 +126,6 @@ class ImitatorPolicy:
             return self.executor.act(info)
         if self.current is not None:
             self.completed.append(self.current)
-            self.placed.add(self.current[0])
             self.current = None
         if not self.goals:
             return self._finish(info)

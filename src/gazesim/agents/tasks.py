@@ -15,7 +15,7 @@ import numpy as np
 
 from gazesim.scenarios.schema import TaskSpec, TaskStep
 
-__all__ = ["TaskProgram", "arrangement", "cup_number", "nested_in_order", "structure_of", "step_label"]
+__all__ = ["TaskProgram", "arrangement", "container_of", "cup_number", "nested_in_order", "structure_of", "step_label"]
 
 SAY_S = 2.0  # s a 'say' step lasts from its utterance
 _CUP = re.compile(r"^cup(\d+)$")
@@ -130,14 +130,15 @@ class TaskProgram:
         return f"{self.labels[self.index]}: {schema_name}"
 
 
+def container_of(world, obj: str) -> str | None:
+    """The smallest cup holding ``obj`` (its immediate container), or None."""
+    holders = [c for c in world.object_ids if cup_number(c) is not None and c != obj and world.contains(c, obj)]
+    return min(holders, key=lambda c: cup_number(c) or 0) if holders else None
+
+
 def arrangement(world) -> dict[str, str | None]:
-    """Each cup's immediate container (the smallest cup holding it), or None."""
-    cups = [o for o in world.object_ids if cup_number(o) is not None]
-    out: dict[str, str | None] = {}
-    for cup in cups:
-        holders = [c for c in cups if c != cup and world.contains(c, cup)]
-        out[cup] = min(holders, key=lambda c: cup_number(c) or 0) if holders else None
-    return out
+    """Each cup's immediate container, or None."""
+    return {cup: container_of(world, cup) for cup in world.object_ids if cup_number(cup) is not None}
 
 
 def nested_in_order(world, cups: list[str] | None = None) -> bool | None:
