@@ -103,3 +103,13 @@ def test_the_aec_form_of_the_flat_view():
 
     with pytest.warns(UserWarning):  # PettingZoo advises on large Box bounds; the test itself passes
         api_test(parallel_to_aec(make()), num_cycles=50)
+
+
+def test_state_test_through_the_flat_view():
+    from pettingzoo.test import state_test
+
+    state_test(parallel_to_aec(make()), make())
+    env = make()
+    env.reset(seed=0)
+    assert env.state_space.contains(env.state())
+    env.close()
