@@ -90,7 +90,7 @@ def run_cmd(
     scenario: Annotated[Optional[str], typer.Argument(help="a built-in scenario name or a scenario file")] = None,
     all_systems: Annotated[bool, typer.Option("--all", help="run the four systems (" + ", ".join(ALL_SYSTEMS) + ") and report them side by side")] = False,
     condition: Annotated[Optional[list[str]], typer.Option("--condition", "-c", help="condition to run (repeatable)")] = None,
-    seed: Annotated[Optional[list[int]], typer.Option("--seed", "-s", help="seed to run (repeatable)", min=0)] = None,
+    seed: Annotated[Optional[list[int]], typer.Option("--seed", "-s", help="seed to run (repeatable)", min=0, max=2**63 - 1)] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="folder for the run folders")] = Path("runs"),
     report: Annotated[bool, typer.Option("--report/--no-report", help="write the HTML report")] = True,
 ) -> None:

@@ -232,3 +232,47 @@ def test_a_scenario_file_that_is_not_utf8_text_is_a_one_line_error(tmp_path):
             load_scenario(path)
         message = str(err.value)
         assert message.startswith(f"{path}: ") and reason in message and "\n" not in message
+
+
+BOMB = "".join(
+    f"{name}: &{name} [{', '.join([f'*{prev}'] * 9) if prev else ', '.join(['x'] * 9)}]\n"
+    for prev, name in zip([None, "a", "b", "c", "d", "e"], ["a", "b", "c", "d", "e", "f"])
+)
+
+
+@pytest.mark.parametrize(("text", "reason"), [
+    pytest.param(BOMB, "expands to more than 100,000 values", id="alias-bomb"),
+    pytest.param("[" * 3000 + "]" * 3000, "nested too deeply", id="deep-flow"),
+    pytest.param("a: " + "[" * 60 + "]" * 60, "nested too deeply", id="deep-but-parsable"),
+    pytest.param("a: &a [*a]\n", "nested too deeply", id="self-referencing"),
+    pytest.param("!!python/object/apply:os.system ['echo hi']\n", "not valid YAML", id="python-tag"),
+    pytest.param("a: 1\n" + "#" * 1_000_001, "at most 1,000,000", id="huge-file"),
+])
+def test_a_hostile_scenario_file_is_a_one_line_error(tmp_path, text, reason):
+    path = write(tmp_path, text, "hostile.yaml")
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: ") and reason in message and "\n" not in message
+
+
+def test_anchors_and_aliases_of_a_normal_size_still_work(tmp_path):
+    text = MINIMAL.replace("name: tiny", "name: &n tiny\ndescription: *n", 1)
+    scenario = load_scenario(write(tmp_path, text))
+    assert scenario.name == "tiny" and scenario.description == "tiny"
+
+
+@pytest.mark.parametrize(("extra", "reason"), [
+    pytest.param("timing: {demonstration_s: 5}\n", "key 'timing' given twice", id="duplicate-key"),
+    pytest.param("seeds: [9223372036854775808]\n", "seeds.0", id="seed-past-int64"),
+])
+def test_a_duplicate_key_or_an_oversized_seed_is_named(tmp_path, extra, reason):
+    text = textwrap.dedent(MINIMAL) + "timing: {demonstration_s: 10}\n" + extra
+    with pytest.raises(ScenarioError, match=reason):
+        load_scenario(write(tmp_path, text))
+
+
+@pytest.mark.parametrize("value", [".inf", ".nan", "1.0e+300"])
+def test_an_endless_or_undefined_duration_is_refused(tmp_path, value):
+    with pytest.raises(ScenarioError, match="timing.imitation_s"):
+        load_scenario(write(tmp_path, textwrap.dedent(MINIMAL) + f"timing: {{imitation_s: {value}}}\n"))

@@ -118,3 +118,19 @@ def test_a_run_is_its_condition_then_its_swept_values_then_its_seed(tmp_path, se
     gains = got.agents["imitator"].attention.gains
     assert gains.colour == 2 and gains.gaze == 0.0  # the swept value and the no-gaze preset's
     assert run.expected_yaml() == to_yaml(expected)  # what a complete run folder holds
+
+
+@pytest.mark.parametrize(("content", "reason"), [
+    pytest.param(b"\xff\xfe\x00bad", "not a UTF-8 text file (byte 0 is 0xff)", id="binary"),
+    pytest.param(b"[" * 3000 + b"]" * 3000, "nested too deeply", id="deep"),
+    pytest.param(b"a: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [" + b", ".join([b"*a"] * 10) + b"]\n"
+                 b"c: &c [" + b", ".join([b"*b"] * 100) + b"]\nd: [" + b", ".join([b"*c"] * 100) + b"]\n",
+                 "expands to more than 100,000 values", id="alias-bomb"),
+])
+def test_a_hostile_sweep_file_is_a_one_line_error(tmp_path, content, reason):
+    path = tmp_path / "hostile.yaml"
+    path.write_bytes(content)
+    with pytest.raises(SweepError) as err:
+        load_sweep(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: ") and reason in message and "\n" not in message

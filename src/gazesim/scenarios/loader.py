@@ -16,6 +16,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from gazesim.scenarios.schema import DEFAULT_TASK, Scenario
+from gazesim.scenarios.yaml_text import parse_yaml
 
 __all__ = [
     "ScenarioError",
@@ -87,13 +88,7 @@ def _read_text(ref: str | Path) -> tuple[str, str]:
 
 
 def _parse_yaml(text: str, label: str) -> dict[str, Any]:
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]  # e.g. a NUL byte
-        raise ScenarioError(f"{label}: not valid YAML{where}: {problem}") from None
+    data = parse_yaml(text, label, ScenarioError)
     if not isinstance(data, dict):
         raise ScenarioError(f"{label}: expected a mapping of scenario fields at the top level")
     return data

@@ -49,7 +49,7 @@ def _check_names(kind: str, names: Any) -> None:
 
 
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Role(str, Enum):
@@ -116,13 +116,20 @@ class AgentSpec(_Strict):
     policy: Literal["scripted"] = "scripted"
 
 
+MAX_PART_S = 3600.0
+"""Longest part of an episode, simulated seconds (an hour; the papers' episodes last a minute)."""
+
+MAX_SEED = 2**63 - 1
+"""Largest seed: the timeline's seed column is an int64."""
+
+
 class Timing(_Strict):
     """Durations of the episode's parts (the rates are the world's: ``world.physics_hz`` and
     ``world.control_hz``)."""
 
-    demonstration_s: float = Field(default=40.0, gt=0.0, description="longest demonstration")
-    imitation_s: float = Field(default=40.0, ge=0.0, description="longest imitation (0: none)")
-    settle_s: float = Field(default=0.75, ge=0.0, description="pause between the parts")
+    demonstration_s: float = Field(default=40.0, gt=0.0, le=MAX_PART_S, description="longest demonstration")
+    imitation_s: float = Field(default=40.0, ge=0.0, le=MAX_PART_S, description="longest imitation (0: none)")
+    settle_s: float = Field(default=0.75, ge=0.0, le=MAX_PART_S, description="pause between the parts")
 
 
 Overrides = dict[str, Any]
@@ -146,11 +153,11 @@ class Scenario(_Strict):
         default=0.004, ge=0.0, le=0.1,
         description="each seed shifts every object's starting place by up to this much (m)",
     )
-    seeds: Annotated[list[Annotated[int, Field(ge=0)]], Field(min_length=1)] = [0]
+    seeds: Annotated[list[Annotated[int, Field(ge=0, le=MAX_SEED)]], Field(min_length=1)] = [0]
     condition: str | None = Field(
         default=None, pattern=NAME_PATTERN, description="set in a resolved scenario: the condition applied"
     )
-    seed: int | None = Field(default=None, ge=0, description="set in a resolved scenario")
+    seed: int | None = Field(default=None, ge=0, le=MAX_SEED, description="set in a resolved scenario")
 
     @field_validator("task", mode="wrap")
     @classmethod

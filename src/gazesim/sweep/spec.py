@@ -24,15 +24,16 @@ unknown path names the nearest valid ones; a value the scenario refuses names th
 from __future__ import annotations
 
 import difflib
+import math
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from gazesim.scenarios import Scenario, ScenarioError, load_scenario
-from gazesim.scenarios.schema import NAME_PATTERN
+from gazesim.scenarios.schema import MAX_SEED, NAME_PATTERN
+from gazesim.scenarios.yaml_text import parse_yaml
 from gazesim.sweep.paths import check_path
 
 __all__ = ["SweepError", "SweepSpec", "builtin_sweeps", "load_sweep", "read_sweep", "check_sweep"]
@@ -42,6 +43,10 @@ CONDITION = "condition"
 
 class SweepError(ScenarioError):
     """A sweep file that cannot be used; the message says where and why."""
+
+
+MAX_RUNS = 1_000_000
+"""Most runs one sweep file may ask for (the scale it is built for is 10,000)."""
 
 
 class SweepSpec(BaseModel):
@@ -74,14 +79,26 @@ class SweepSpec(BaseModel):
     @field_validator("seeds")
     @classmethod
     def _seeds(cls, seeds: list[int] | int) -> list[int] | int:
-        values = list(range(seeds)) if isinstance(seeds, int) else seeds
         if isinstance(seeds, int) and seeds < 1:
             raise ValueError("give at least one seed")
+        if isinstance(seeds, int) and seeds > MAX_RUNS:
+            raise ValueError(f"{seeds:,} seeds; a sweep holds at most {MAX_RUNS:,} runs")
+        values = list(range(seeds)) if isinstance(seeds, int) else seeds
+        if any(s > MAX_SEED for s in values):
+            raise ValueError(f"seeds must be at most {MAX_SEED:,} (the timeline's seed column is an int64)")
         if not values or any(s < 0 for s in values):
             raise ValueError("seeds must be non-negative integers (and at least one)")
         if len(set(values)) != len(values):
             raise ValueError("seeds repeat")
         return seeds
+
+    @model_validator(mode="after")
+    def _not_too_many_runs(self) -> SweepSpec:
+        n_points = math.prod(len(v) for v in self.grid.values()) * max(1, len(self.points))
+        n_runs = n_points * len(self.seed_list)
+        if n_runs > MAX_RUNS:
+            raise ValueError(f"{n_runs:,} runs (points x seeds); a sweep holds at most {MAX_RUNS:,}")
+        return self
 
     @property
     def seed_list(self) -> list[int]:
@@ -121,7 +138,16 @@ def read_sweep(ref: str | Path) -> tuple[SweepSpec, str, Path | None]:
     if path.suffix in {".yaml", ".yml"} or path.exists() or "/" in str(ref):
         if not path.is_file():
             raise SweepError(f"{path}: no such sweep file")
-        text, label, base = path.read_text(encoding="utf-8"), str(path), path.parent
+        label, base = str(path), path.parent
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise SweepError(
+                f"{path}: not a UTF-8 text file (byte {exc.start} is 0x{exc.object[exc.start]:02x}); "
+                "a sweep file is YAML text"
+            ) from None
+        except OSError as exc:
+            raise SweepError(f"{path}: cannot read it ({exc.strerror or exc})") from None
     else:
         names = builtin_sweeps()
         if str(ref) not in names:
@@ -129,12 +155,7 @@ def read_sweep(ref: str | Path) -> tuple[SweepSpec, str, Path | None]:
             did = f" Did you mean '{hint[0]}'?" if hint else ""
             raise SweepError(f"unknown sweep '{ref}'.{did} Built-in sweeps: {', '.join(names)} (or give a sweep file)")
         text, label, base = (_builtin_dir() / f"{ref}.yaml").read_text(encoding="utf-8"), f"{ref} (built-in)", None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" (line {mark.line + 1}, column {mark.column + 1})" if mark else ""
-        raise SweepError(f"{label}: not valid YAML{where}: {getattr(exc, 'problem', None) or exc}") from None
+    data = parse_yaml(text, label, SweepError)
     if not isinstance(data, dict):
         raise SweepError(f"{label}: expected a mapping of sweep fields at the top level")
     try:

@@ -37,7 +37,7 @@ __all__ = ["BallApproachSpec", "BallApproachTask", "NetworkSpec"]
 class NetworkSpec(BaseModel):
     """One row of seed 002's Table 3: hidden layers, hidden units in all, epochs, learning rate."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
     layers: int = Field(ge=1, le=2)
     units: int = Field(ge=2, le=60)
     epochs: int = Field(ge=1, le=5000)

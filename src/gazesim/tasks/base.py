@@ -40,7 +40,7 @@ class TaskSpec(BaseModel):
     """The ``task:`` block of a scenario file. A task subclasses it with its own fields;
     ``kind`` names the registered task."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     kind: str
 

@@ -26,7 +26,7 @@ ObjectId = Annotated[str, Field(min_length=1, max_length=40, pattern=r"^[A-Za-z0
 
 
 class _Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class TableConfig(_Model):
