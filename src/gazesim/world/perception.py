@@ -85,10 +85,59 @@ class StimulusSet:
         return (CONTEXT_SCALE * np.hypot(self.radii[:, None], self.half_heights[:, None]))[:, :, None]
 
 
-def kinematics(client: int, s: StimulusSet) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (centres) and linear velocities of a stimulus set, (n, 3) each."""
+class KinematicsFrame:
+    """The base poses and link states of one instant, read once and shared by every agent that
+    perceives at that instant (with N agents at a table, each would otherwise read every body
+    the others read: N times the same pybullet calls).
+
+    ``links`` maps a robot's uid to every link index any of the agents needs (all of them are
+    read in one ``getLinkStates`` call). Valid only while nothing moves: build one, perceive,
+    drop it (:meth:`gazesim.world.sight.Sight.perceive_many`).
+    """
+
+    def __init__(self, client: int, links: dict[int, tuple[int, ...]]) -> None:
+        self.client = client
+        self._wanted = links
+        self._bases: dict[int, tuple] = {}
+        self._links: dict[int, dict[int, tuple]] = {}
+
+    def base(self, uid: int) -> tuple:
+        """(centre of mass, quaternion, linear velocity) of a body's base."""
+        got = self._bases.get(uid)
+        if got is None:
+            com, q = p.getBasePositionAndOrientation(uid, physicsClientId=self.client)
+            got = (com, q, p.getBaseVelocity(uid, physicsClientId=self.client)[0])
+            self._bases[uid] = got
+        return got
+
+    def link(self, uid: int) -> dict[int, tuple]:
+        """link index -> (world position, linear velocity) of a robot's wanted links."""
+        got = self._links.get(uid)
+        if got is None:
+            wanted = self._wanted[uid]
+            states = p.getLinkStates(
+                uid, wanted, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=self.client
+            )
+            got = {k: (st[4], st[6]) for k, st in zip(wanted, states, strict=True)}
+            self._links[uid] = got
+        return got
+
+
+def kinematics(client: int, s: StimulusSet, frame: KinematicsFrame | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (centres) and linear velocities of a stimulus set, (n, 3) each (read through
+    ``frame`` when given, the same values)."""
     pos: list = [None] * len(s.ids)
     vel: list = [None] * len(s.ids)
+    if frame is not None:
+        for row, uid, off in s.bases:
+            com, q, lin = frame.base(uid)
+            pos[row] = _offset(com, q, off) if any(off) else com
+            vel[row] = lin
+        for uid, rows, links in s.links:
+            states = frame.link(uid)
+            for row, k in zip(rows, links, strict=True):
+                pos[row], vel[row] = states[k]
+        return np.array(pos, dtype=float), np.array(vel, dtype=float)
     for row, uid, off in s.bases:
         com, q = p.getBasePositionAndOrientation(uid, physicsClientId=client)
         pos[row] = _offset(com, q, off) if any(off) else com

@@ -102,13 +102,28 @@ class Sight:
             self._contexts[key] = perception.ContextMemory(n, perception.CONTEXT_EVERY, perception.CONTEXT_MOVE)
         return self._contexts[key]
 
-    def perceive(self, agent_name: str, own_hands: bool) -> dict[str, Any]:
+    def perceive_many(self, requests: list[tuple[str, bool]]) -> list[dict[str, Any]]:
+        """:meth:`perceive` for several (agent name, own hands) at one instant, in order, with
+        every body's pose read once for all of them (:class:`perception.KinematicsFrame`)."""
+        sets = [self.stimulus_set(name, own) for name, own in requests]
+        wanted: dict[int, set[int]] = {}
+        for s in sets:
+            for uid, _rows, links in s.links:
+                wanted.setdefault(uid, set()).update(links)
+        frame = perception.KinematicsFrame(
+            self.world.client_id, {uid: tuple(sorted(ks)) for uid, ks in wanted.items()}
+        )
+        return [self.perceive(name, own, frame) for name, own in requests]
+
+    def perceive(
+        self, agent_name: str, own_hands: bool, frame: perception.KinematicsFrame | None = None
+    ) -> dict[str, Any]:
         """See :meth:`gazesim.world.World.perceive`."""
         world = self.world
         h = world.humanoid(agent_name)
         s = self.stimulus_set(agent_name, own_hands)
         memory = self._context_memory(agent_name, own_hands, len(s.ids))
-        positions, velocities = perception.kinematics(world.client_id, s)
+        positions, velocities = perception.kinematics(world.client_id, s, frame)
         eye, forward = h.eye_pose()
         lines = perception.sight_lines(eye, positions)
         fov = perception.in_field_of_view(eye, forward, positions, h.cfg.fov_deg, lines)

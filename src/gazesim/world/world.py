@@ -10,6 +10,7 @@ simulation from scratch, so a reset world equals a new one).
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from typing import Any, Literal
 
 import numpy as np
@@ -327,6 +328,12 @@ class World:
         as :data:`perception.CONTEXT_EVERY` says (see :class:`perception.ContextMemory`).
         """
         return self._sight.perceive(agent_name, include_own_hands)
+
+    def perceive_many(self, requests: Sequence[tuple[str, bool]]) -> list[dict[str, Any]]:
+        """:meth:`perceive` for several ``(agent_name, include_own_hands)`` at this instant, in
+        order: the same results as one call each, with every body's pose read once for all
+        of them (what a task whose agents all look at every tick uses)."""
+        return self._sight.perceive_many(list(requests))
 
     def camera_image(self, agent_name: str, width: int = 64, height: int = 64) -> tuple[np.ndarray, np.ndarray]:
         """RGB (H, W, 3) uint8 and segmentation (H, W) int32 (body uids) from an agent's eye."""

@@ -273,8 +273,9 @@ class InteractionTask(Task):
     def attend(self, world: Any, t: float) -> dict[str, GazeSample]:
         samples: dict[str, GazeSample] = {}
         fixations = {}
-        for name, state in self.agents.items():
-            percept = world.perceive(name, include_own_hands=state.own_hands)
+        # every agent perceives the same instant (turning a head only sets its motor targets)
+        percepts = world.perceive_many([(name, state.own_hands) for name, state in self.agents.items()])
+        for (name, state), percept in zip(self.agents.items(), percepts, strict=True):
             state.percept = percept
             stimuli = Stimuli.trusted(**{k: percept[k] for k in Stimuli.FIELDS})
             partner = self.agents[state.partner].fixation if state.gaze_signal else None
