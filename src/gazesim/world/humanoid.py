@@ -173,18 +173,24 @@ class Humanoid:
         s = p.getLinkState(self.uid, link, computeForwardKinematics=True, physicsClientId=self._client)
         return np.array(s[4]), quat_to_matrix(s[5])
 
+    def link_position(self, link: int) -> np.ndarray:
+        """World position of a link frame (:meth:`link_pose` without the rotation)."""
+        s = p.getLinkState(self.uid, link, computeForwardKinematics=True, physicsClientId=self._client)
+        return np.array(s[4])
+
     def eye_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Eye position and forward unit vector (the gaze direction), world frame."""
-        pos, rot = self.link_pose(self.eye_link)
-        return pos, rot[:, 0].copy()
+        s = p.getLinkState(self.uid, self.eye_link, computeForwardKinematics=True, physicsClientId=self._client)
+        x, y, z, w = s[5]  # the first column of quat_to_matrix, the same products
+        return np.array(s[4]), np.array([1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)])
 
     def head_position(self) -> np.ndarray:
         """Centre of the head, world frame: the agent's position as a stimulus."""
-        return self.link_pose(self.head_link)[0]
+        return self.link_position(self.head_link)
 
     def hand_position(self, hand: Hand) -> np.ndarray:
         """Centre of a hand, world frame."""
-        return self.link_pose(self.hand_link[hand])[0]
+        return self.link_position(self.hand_link[hand])
 
     def joint_state(self) -> np.ndarray:
         """Angles then velocities of the 10 revolute joints (neck, left arm, right arm)."""
@@ -203,7 +209,7 @@ class Humanoid:
 
     def shoulder_position(self, hand: Hand) -> np.ndarray:
         """World position of a shoulder joint."""
-        return self.link_pose(self.link_index[f"shoulder_{hand}"])[0]
+        return self.link_position(self.link_index[f"shoulder_{hand}"])
 
     @property
     def forward(self) -> np.ndarray:

@@ -221,7 +221,7 @@ class World:
         kind, thing, link = self.resolve(stimulus_id)
         if kind == "object":
             return read_pose(self._client, thing).centre
-        return thing.link_pose(link)[0]
+        return thing.link_position(link)
 
     def velocity(self, stimulus_id: str) -> np.ndarray:
         """Linear velocity of a stimulus, m/s."""
