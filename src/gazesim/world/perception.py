@@ -214,6 +214,25 @@ def ray_plan(
     return occ, ends_ctx
 
 
+def _ray_hits(client: int, eye: np.ndarray, ends: np.ndarray, mask: int) -> list[tuple]:
+    """pybullet's raw hit tuples of one batched ray test from ``eye`` (none for no rays)."""
+    if not len(ends):
+        return []
+    return p.rayTestBatch(
+        [eye.tolist()] * len(ends), ends.tolist(), numThreads=1, collisionFilterMask=mask,
+        physicsClientId=client,
+    )
+
+
+def _hit_arrays(hits: list[tuple], positions: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    if not hits:
+        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 3)) if positions else None
+    uids = np.array([h[0] for h in hits], dtype=np.int64)
+    links = np.array([h[1] for h in hits], dtype=np.int64)
+    where = np.array([h[3] for h in hits], dtype=float) if positions else None
+    return uids, links, where
+
+
 def cast(
     client: int, eye: np.ndarray, ends: np.ndarray, mask: int = -1, *, positions: bool = True
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
@@ -222,16 +241,7 @@ def cast(
 
     Rays pass through bodies whose collision filter group shares no bit with ``mask``.
     """
-    if not len(ends):
-        return np.empty(0, np.int64), np.empty(0, np.int64), np.empty((0, 3)) if positions else None
-    hits = p.rayTestBatch(
-        [eye.tolist()] * len(ends), ends.tolist(), numThreads=1, collisionFilterMask=mask,
-        physicsClientId=client,
-    )
-    uids = np.array([h[0] for h in hits], dtype=np.int64)
-    links = np.array([h[1] for h in hits], dtype=np.int64)
-    where = np.array([h[3] for h in hits], dtype=float) if positions else None
-    return uids, links, where
+    return _hit_arrays(_ray_hits(client, eye, ends, mask), positions)
 
 
 def look(
@@ -244,22 +254,36 @@ def look(
     Only the stimuli ``in_view`` are tested for occlusion (the others are not visible
     anyway), and in two batches: their first occlusion ray together with the context rays,
     then the other occlusion rays of those the first one missed, since one ray meeting a
-    stimulus is enough to see it. Rays not cast report uid -1 and no hit.
+    stimulus is enough to see it. Rays not cast report uid -1 and no hit. (The occlusion
+    bookkeeping is plain Python over the few stimuli: cheaper than numpy's per-call cost.)
     """
     n, k = ends_occ.shape[:2]
-    first = np.flatnonzero(in_view)
-    batch = np.concatenate([ends_occ[first, 0], ends_ctx])
-    uids, links, where = cast(client, eye, batch, mask, positions=positions)
-    hit_u, hit_l = np.full((n, k), -1, np.int64), np.full((n, k), -1, np.int64)
-    hit_u[first, 0], hit_l[first, 0] = uids[: len(first)], links[: len(first)]
-    seen = (hit_u == targets[:, :1]) & (hit_l == targets[:, 1:])
-    again = first[~seen[first, 0]]
-    if len(again) and k > 1:
-        u2, l2, _ = cast(client, eye, ends_occ[again, 1:].reshape(-1, 3), mask, positions=False)
-        hit_u[again, 1:], hit_l[again, 1:] = u2.reshape(-1, k - 1), l2.reshape(-1, k - 1)
-        seen[again, 1:] = (hit_u[again, 1:] == targets[again, :1]) & (hit_l[again, 1:] == targets[again, 1:])
-    rest = slice(len(first), None)
-    return hit_u, seen, (uids[rest], links[rest], where[rest] if where is not None else None)
+    first_rows = np.flatnonzero(in_view)
+    first = first_rows.tolist()
+    batch = np.concatenate([ends_occ[first_rows, 0], ends_ctx])
+    hits = _ray_hits(client, eye, batch, mask)
+    want = targets.tolist()
+    hit_u = [[-1] * k for _ in range(n)]
+    seen = [[False] * k for _ in range(n)]
+    again = []
+    for h, i in zip(hits, first):
+        u = hit_u[i][0] = h[0]
+        if u == want[i][0] and h[1] == want[i][1]:
+            seen[i][0] = True
+        else:
+            again.append(i)
+    if again and k > 1:
+        more = iter(_ray_hits(client, eye, ends_occ[again, 1:].reshape(-1, 3), mask))
+        for i in again:
+            tu, tl = want[i]
+            for m in range(1, k):
+                h = next(more)
+                u = hit_u[i][m] = h[0]
+                seen[i][m] = u == tu and h[1] == tl
+    return (
+        np.array(hit_u, dtype=np.int64).reshape(n, k), np.array(seen, dtype=bool).reshape(n, k),
+        _hit_arrays(hits[len(first):], positions),
+    )
 
 
 def colour_lookup(colours: dict[tuple[int, int], np.ndarray], background: np.ndarray) -> np.ndarray:
