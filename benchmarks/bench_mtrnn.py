@@ -13,10 +13,11 @@ Prints one JSON line per measure:
   per 4 control ticks) by a trained model (``--model DIR``, else one trained at the tiny test
   settings first), and its real-time factor;
 - ``demonstration_s``: one scripted teaching demonstration;
-- ``full_training_estimate_s``: demonstrations + maps + 5,000 epochs of each stage, from the
-  figures above (``--epochs`` to change).
+- ``full_training_estimate_s``: demonstrations + maps + the paper settings' epochs (5,000 of
+  basic training, 10,000 of each slow-only stage), from the figures above (``--epochs`` and
+  ``--additional-epochs`` to change).
 
-Usage: ``python benchmarks/bench_mtrnn.py [--epochs N] [--repeats N] [--model DIR]``
+Usage: ``python benchmarks/bench_mtrnn.py [--epochs N] [--additional-epochs N] [--repeats N] [--model DIR]``
 """
 
 from __future__ import annotations
@@ -64,7 +65,10 @@ def epoch_seconds(net: MTRNN, batch: TeachingBatch, epochs: int, params=None) ->
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--epochs", type=int, default=5000, help="epochs per stage for the estimate")
+    paper = TransportSettings.paper()
+    ap.add_argument("--epochs", type=int, default=paper.epochs, help="basic epochs for the estimate")
+    ap.add_argument("--additional-epochs", type=int, default=paper.additional_epochs,
+                    help="epochs of each slow-only stage for the estimate")
     ap.add_argument("--repeats", type=int, default=20, help="epochs timed per stage")
     ap.add_argument("--model", default=None, help="a trained model folder (gazesim train block-transport)")
     args = ap.parse_args()
@@ -119,8 +123,9 @@ def main() -> None:
     emit("mtrnn_closed_loop_ticks_per_s", len(records) / wall, "control ticks/s")
     emit("mtrnn_closed_loop_realtime_factor", sim / wall, "sim s / wall s", success=controller.results()["success"])
     demos = (27 + 6) * t_demo + 8 * t_demo * 127 / 87  # V's sequences are longer
-    estimate = t_categories + demos + t_som + args.epochs * (t_basic + t_iv + t_v)
-    emit("full_training_estimate_s", estimate, "s", epochs_per_stage=args.epochs, demonstrations=41)
+    estimate = t_categories + demos + t_som + args.epochs * t_basic + args.additional_epochs * (t_iv + t_v)
+    emit("full_training_estimate_s", estimate, "s", basic_epochs=args.epochs,
+         additional_epochs=args.additional_epochs, demonstrations=41)
 
 
 if __name__ == "__main__":

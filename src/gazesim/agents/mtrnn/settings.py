@@ -13,8 +13,8 @@ class TransportSettings(BaseModel):
     """Everything that shapes a trained block-transport model.
 
     The defaults are seed 000's where it gives them (116/70/30 units, tau 4 and 20, 5,000
-    BPTT epochs, 3 x 10^6 map presentations) and this implementation's choices elsewhere
-    (see the package docstring).
+    BPTT epochs of basic training, 3 x 10^6 map presentations) and this implementation's choices
+    elsewhere (10,000 epochs for each slow-only stage; see the package docstring).
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -31,7 +31,13 @@ class TransportSettings(BaseModel):
     tau_fast: float = Field(4.0, ge=1.0)
     tau_slow: float = Field(20.0, ge=1.0)
     epochs: int = Field(5000, ge=0, description="BPTT epochs of basic training")
-    additional_epochs: int = Field(5000, ge=0, description="BPTT epochs of each additional stage")
+    additional_epochs: int = Field(
+        10000, ge=0,
+        description="BPTT epochs of each additional (slow-only) stage: twice the paper's 5,000, because "
+        "at 5,000 the slow-only fit of IV was still improving (learning error 0.0022, 3 x the basic "
+        "stage's; at 10,000 0.0014) and its closing hands pushed the red block off its grip point "
+        "(docs/transport.md)",
+    )
     lr: float = Field(3e-3, gt=0)
     additional_lr: float = Field(3e-2, gt=0, description="slow-only stages: a tenth of the weights, a larger step")
     clip: float = Field(1.0, ge=0)
