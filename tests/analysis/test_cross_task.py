@@ -71,3 +71,21 @@ def test_the_report_over_several_scenarios_opens_with_them(two_tasks, tmp_path):
     html, md = write_report([two_tasks], tmp_path / "out" / "r.html", n_boot=100, n_surrogates=20, max_lag_s=0.05)
     text = md.read_text()
     assert text.index("## Across tasks") < text.index("## Scenario: mini")
+
+
+TRANSPORT = {"name": "bt", "world": {"cups": [], "blocks": [{"id": "block-red"}, {"id": "block-blue"}], "ball": None,
+                                     "pedestal": {"id": "sheet-green"}},
+             "task": {"kind": "block-transport", "actions": ["I"]}}
+
+
+def test_block_transports_grip_phases_are_its_grasp_and_place(tmp_path):
+    # reach ticks 0-3 (head at home, then on the block from tick 2), carry 4-8 (the grip closed
+    # at tick 4; on the sheet from tick 6), retract 9-11 (let go at tick 9)
+    robot = make_timeline({"robot": "home*2 block-red*4 sheet-green*4 home*2"},
+                          [("reach", 4), ("carry", 5), ("retract", 3)],
+                          run_id="bt-default-s0", scenario="bt", condition="default")
+    _run(tmp_path, "c", robot, TRANSPORT, "block-transport")
+    m = cross_task_measures(load_runs([tmp_path])).set_index("scenario").loc["bt"]
+    # grasp at tick 4 after the block since tick 2; place at tick 9 after the sheet since tick 6
+    assert m["onsets"] == 2 and m["onsets_relevant"] == 1.0
+    assert m["lead_s"] == pytest.approx((2 + 3) / 2 * PERIOD)

@@ -16,8 +16,10 @@ Conventions (the papers compare none of these across tasks; these are the choice
 * **Gaze lead**: at each *action onset* — a tick whose phase (its last ``": "`` part) becomes
   ``grasp``, ``place_into``, ``place``, ``reach``, ``approach`` or ``drive`` — if the agent is
   looking at a relevant object, how long it has looked at it without a break (its look before
-  the grasp, place, reach or drive). ``onsets on relevant`` is the share of onsets with such a
-  look.
+  the grasp, place, reach or drive). Block transport's phases are named by its grip instead
+  (``reach`` until the hands close on the block, ``carry`` while they hold it, ``retract``
+  after they let go), so ``carry`` and ``retract`` count too: their onsets are its grasp and
+  its place. ``onsets on relevant`` is the share of onsets with such a look.
 
 Every figure is a mean over a scenario's runs (seeds and conditions pooled) with its 95 %
 percentile-bootstrap interval.
@@ -40,7 +42,7 @@ from .tables import Table, fmt_ci, ms, num, pct
 
 __all__ = ["ACTION_PHASES", "cross_task_measures", "cross_task_table", "relevant_objects"]
 
-ACTION_PHASES = ("grasp", "place_into", "place", "reach", "approach", "drive")
+ACTION_PHASES = ("grasp", "place_into", "place", "reach", "approach", "drive", "carry", "retract")
 _OBJECT_GROUPS = ("cups", "blocks", "toys")
 
 
