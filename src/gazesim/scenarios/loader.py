@@ -16,7 +16,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from gazesim.scenarios.schema import DEFAULT_TASK, Scenario
-from gazesim.scenarios.yaml_text import parse_yaml
+from gazesim.scenarios.yaml_text import parse_yaml, read_text
 
 __all__ = [
     "ScenarioError",
@@ -67,15 +67,7 @@ def _read_text(ref: str | Path) -> tuple[str, str]:
             raise ScenarioError(f"{path}: no such scenario file")
         if path.is_dir():
             raise ScenarioError(f"{path}: is a folder; give a scenario file (.yaml)")
-        try:
-            return path.read_text(encoding="utf-8"), str(path)
-        except UnicodeDecodeError as exc:
-            raise ScenarioError(
-                f"{path}: not a UTF-8 text file (byte {exc.start} is 0x{exc.object[exc.start]:02x}); "
-                "a scenario file is YAML text"
-            ) from None
-        except OSError as exc:
-            raise ScenarioError(f"{path}: cannot read it ({exc.strerror or exc})") from None
+        return read_text(path, "scenario", ScenarioError), str(path)
     names = builtin_names()
     if str(ref) not in names:
         hint = difflib.get_close_matches(str(ref), names, n=1)

@@ -10,6 +10,7 @@ billion-laughs pattern) — which would stall validation or a deep copy of the o
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import yaml
@@ -43,6 +44,20 @@ MAX_VALUES = 100_000
 
 MAX_DEPTH = 50
 """Deepest nesting of lists and mappings allowed (the scenario schema needs about 6)."""
+
+
+def read_text(path: Path, kind: str, error: Callable[[str], Exception]) -> str:
+    """The text of the ``kind`` file (``"scenario"``, ``"sweep"``) at ``path``, or
+    ``error(message)`` when it is not UTF-8 text or cannot be read."""
+    try:
+        return path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(
+            f"{path}: not a UTF-8 text file (byte {exc.start} is 0x{exc.object[exc.start]:02x}); "
+            f"a {kind} file is YAML text"
+        ) from None
+    except OSError as exc:
+        raise error(f"{path}: cannot read it ({exc.strerror or exc})") from None
 
 
 def parse_yaml(text: str, label: str, error: Callable[[str], Exception]) -> Any:

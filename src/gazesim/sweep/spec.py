@@ -33,7 +33,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from gazesim.scenarios import Scenario, ScenarioError, load_scenario
 from gazesim.scenarios.schema import MAX_SEED, NAME_PATTERN
-from gazesim.scenarios.yaml_text import parse_yaml
+from gazesim.scenarios.yaml_text import parse_yaml, read_text
 from gazesim.sweep.paths import check_path
 
 __all__ = ["SweepError", "SweepSpec", "builtin_sweeps", "load_sweep", "read_sweep", "check_sweep"]
@@ -138,16 +138,7 @@ def read_sweep(ref: str | Path) -> tuple[SweepSpec, str, Path | None]:
     if path.suffix in {".yaml", ".yml"} or path.exists() or "/" in str(ref):
         if not path.is_file():
             raise SweepError(f"{path}: no such sweep file")
-        label, base = str(path), path.parent
-        try:
-            text = path.read_text(encoding="utf-8")
-        except UnicodeDecodeError as exc:
-            raise SweepError(
-                f"{path}: not a UTF-8 text file (byte {exc.start} is 0x{exc.object[exc.start]:02x}); "
-                "a sweep file is YAML text"
-            ) from None
-        except OSError as exc:
-            raise SweepError(f"{path}: cannot read it ({exc.strerror or exc})") from None
+        text, label, base = read_text(path, "sweep", SweepError), str(path), path.parent
     else:
         names = builtin_sweeps()
         if str(ref) not in names:

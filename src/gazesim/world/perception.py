@@ -124,30 +124,20 @@ class KinematicsFrame:
 
 
 def kinematics(client: int, s: StimulusSet, frame: KinematicsFrame | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Positions (centres) and linear velocities of a stimulus set, (n, 3) each (read through
-    ``frame`` when given, the same values)."""
+    """Positions (centres) and linear velocities of a stimulus set, (n, 3) each, read through
+    ``frame`` (one of this instant's own when not given)."""
+    if frame is None:
+        frame = KinematicsFrame(client, {uid: tuple(links) for uid, _rows, links in s.links})
     pos: list = [None] * len(s.ids)
     vel: list = [None] * len(s.ids)
-    if frame is not None:
-        for row, uid, off in s.bases:
-            com, q, lin = frame.base(uid)
-            pos[row] = _offset(com, q, off) if any(off) else com
-            vel[row] = lin
-        for uid, rows, links in s.links:
-            states = frame.link(uid)
-            for row, k in zip(rows, links, strict=True):
-                pos[row], vel[row] = states[k]
-        return np.array(pos, dtype=float), np.array(vel, dtype=float)
     for row, uid, off in s.bases:
-        com, q = p.getBasePositionAndOrientation(uid, physicsClientId=client)
+        com, q, lin = frame.base(uid)
         pos[row] = _offset(com, q, off) if any(off) else com
-        vel[row] = p.getBaseVelocity(uid, physicsClientId=client)[0]
+        vel[row] = lin
     for uid, rows, links in s.links:
-        states = p.getLinkStates(
-            uid, links, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=client
-        )
-        for row, st in zip(rows, states, strict=True):
-            pos[row], vel[row] = st[4], st[6]
+        states = frame.link(uid)
+        for row, k in zip(rows, links, strict=True):
+            pos[row], vel[row] = states[k]
     return np.array(pos, dtype=float), np.array(vel, dtype=float)
 
 
