@@ -172,6 +172,22 @@ def test_the_runner_refuses_a_run_folder_outside_out(tmp_path, short_file):
         assert not [p for p in tmp_path.rglob("*") if "evil" in p.name or p.name.endswith(".tmp")]
 
 
+def test_paths_are_printed_whole_however_long_and_whatever_brackets_they_hold(tmp_path):
+    # piped output is 80 columns to rich: a long path used to break across lines, and a
+    # folder named like rich markup ([red]) lost its brackets
+    folder = tmp_path / ("a-long-folder-name-" * 5) / "[red]x[/red] [bold]"
+    folder.mkdir(parents=True)
+    path = folder / "short.yaml"
+    path.write_text(textwrap.dedent(SHORT_SCENARIO), encoding="utf-8")
+    result = gazesim("validate", str(path))
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines() == [f"{path}: ok (short-seriation: 2 conditions, seeds [0])"]
+    schema = folder / "schema.json"
+    result = gazesim("schema", "--out", str(schema))
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.splitlines() == [f"wrote {schema}"]
+
+
 def test_validate_a_file_that_is_not_utf8_is_a_one_line_error(tmp_path, short_file):
     latin1 = tmp_path / "latin1.yaml"
     latin1.write_bytes(short_file.read_text().replace("two cups", "deux tasses \u00e0 caf\u00e9").encode("latin-1"))

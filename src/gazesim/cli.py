@@ -25,8 +25,9 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-console = Console()
-errors = Console(stderr=True)
+# soft_wrap: never break a line inside a path when the output is not a terminal (80 columns)
+console = Console(soft_wrap=True)
+errors = Console(stderr=True, soft_wrap=True)
 
 
 class UserError(Exception):
@@ -63,7 +64,7 @@ def validate_cmd(files: Annotated[list[str], typer.Argument(help="scenario files
             errors.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
             bad += 1
             continue
-        console.print(f"{ref}: ok ({scenario.name}: {len(scenario.conditions)} conditions, seeds {scenario.seeds})", highlight=False)
+        console.print(f"{escape(str(ref))}: ok ({escape(scenario.name)}: {len(scenario.conditions)} conditions, seeds {scenario.seeds})", highlight=False)
     if bad:
         raise typer.Exit(code=2)
 
@@ -78,7 +79,7 @@ def schema_cmd(out: Annotated[Optional[Path], typer.Option("--out", help="write 
         sys.stdout.write(text + "\n")
     else:
         _atomic_write(out, text + "\n")
-        console.print(f"wrote {out}")
+        console.print(f"wrote {escape(str(out))}", highlight=False)
 
 
 ALL_SYSTEMS = ("cup-seriation", "visual-search", "block-transport", "ball-approach")
@@ -104,7 +105,7 @@ def run_cmd(
     if all_systems:
         missing = [n for n in ALL_SYSTEMS if n not in refs]
         if missing:
-            errors.print(f"not built in yet, left out: {', '.join(missing)}", highlight=False)
+            errors.print(escape(f"not built in yet, left out: {', '.join(missing)}"), highlight=False)
     runs = []
     try:
         for ref in refs:
@@ -118,7 +119,7 @@ def run_cmd(
     results = []
     try:
         for resolved in runs:
-            label = f"{resolved.name} {resolved.condition} seed {resolved.seed}"
+            label = escape(f"{resolved.name} {resolved.condition} seed {resolved.seed}")
             with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console, transient=False) as bar:
                 task = bar.add_task(label, total=None)
                 results.append(run_one(resolved, out, on_tick=lambda i, n: bar.update(task, completed=i, total=n)))
@@ -164,7 +165,7 @@ def train_cmd(
             folder = task_class(resolved.task.kind).train(resolved, out, settings=settings)
     except (ScenarioError, TaskNotReady) as exc:
         _fail(str(exc))
-    console.print(f"trained: {folder}", highlight=False)
+    console.print(f"trained: {escape(str(folder))}", highlight=False)
 
 
 def _print_results(results) -> None:
@@ -175,7 +176,7 @@ def _print_results(results) -> None:
         table.add_column(column)
     for r in results:
         headline = escape(r.headline)
-        table.add_row(r.scenario, r.condition, str(r.seed), str(r.path), headline if r.ok else f"[red]{headline}[/]")
+        table.add_row(escape(r.scenario), escape(r.condition), str(r.seed), escape(str(r.path)), headline if r.ok else f"[red]{headline}[/]")
     console.print(table)
 
 
@@ -186,7 +187,7 @@ def _report(paths: list[Path], out: Path) -> None:
         html, markdown = write_report(paths, out)
     except AnalysisError as exc:
         _fail(str(exc))
-    console.print(f"report: {html} (Markdown: {markdown})", highlight=False)
+    console.print(f"report: {escape(str(html))} (Markdown: {escape(str(markdown))})", highlight=False)
 
 
 def _terminate_as_interrupt(signum, frame) -> None:
@@ -235,16 +236,16 @@ def sweep_cmd(
         except SweepInterrupted as exc:
             bar.stop()
             r = exc.result
-            errors.print(f"interrupted: {r.counts['ok']} of {len(r.plan.runs)} runs complete in {r.folder}; "
-                         f"the runs in flight were lost. Continue with: gazesim sweep {r.folder} --resume")
+            errors.print(f"interrupted: {r.counts['ok']} of {len(r.plan.runs)} runs complete in {escape(str(r.folder))}; "
+                         f"the runs in flight were lost. Continue with: gazesim sweep {escape(str(r.folder))} --resume", highlight=False)
             raise typer.Exit(code=130)
         finally:
             signal.signal(signal.SIGTERM, previous)
     c = result.counts
     rate = 60.0 * result.ran / result.elapsed_s if result.elapsed_s > 0 and result.ran else 0.0
-    console.print(f"sweep {result.plan.spec.name}: {c['ok']} ok, {c['failed']} failed, {c['pending']} pending "
+    console.print(f"sweep {escape(result.plan.spec.name)}: {c['ok']} ok, {c['failed']} failed, {c['pending']} pending "
                   f"({result.ran} run now, {result.skipped} complete already; {rate:.1f} runs/min on "
-                  f"{result.backend} × {result.workers}); folder {result.folder}", highlight=False)
+                  f"{result.backend} × {result.workers}); folder {escape(str(result.folder))}", highlight=False)
     if report and c["ok"]:
         from gazesim.analysis import AnalysisError
         from gazesim.analysis.sweep_report import write_sweep_report
@@ -253,7 +254,7 @@ def sweep_cmd(
             html, md = write_sweep_report(result.folder)
         except AnalysisError as exc:
             _fail(str(exc))
-        console.print(f"sweep report: {html} (Markdown: {md})", highlight=False)
+        console.print(f"sweep report: {escape(str(html))} (Markdown: {escape(str(md))})", highlight=False)
     if c["failed"] or c["pending"]:
         raise typer.Exit(code=1)
 
@@ -276,7 +277,7 @@ def report_cmd(
             html, markdown = write_sweep_report(paths[0], out)
         except AnalysisError as exc:
             _fail(str(exc))
-        console.print(f"sweep report: {html} (Markdown: {markdown})", highlight=False)
+        console.print(f"sweep report: {escape(str(html))} (Markdown: {escape(str(markdown))})", highlight=False)
         return
     _report(list(paths), out)
 
@@ -291,7 +292,7 @@ def view_cmd(run: Annotated[Path, typer.Argument(help="a run folder")]) -> None:
     except RecordingError as exc:
         _fail(str(exc))
     if message:
-        console.print(message, highlight=False)
+        console.print(escape(message), highlight=False)
 
 
 @app.command("export")
@@ -314,7 +315,7 @@ def export_cmd(
     except AnalysisError as exc:
         _fail(str(exc))
     for path in written:
-        console.print(f"wrote {path}", highlight=False)
+        console.print(f"wrote {escape(str(path))}", highlight=False)
 
 
 def _atomic_write(path: Path, text: str) -> None:
