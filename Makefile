@@ -18,9 +18,9 @@ $(STAMP): pyproject.toml | $(BIN)/python
 run: $(STAMP)
 	$(BIN)/gazesim run cup-seriation
 
-## test: set up and run the test suite
+## test: set up and run the test suite (one worker per core, at most 4; a test file stays on one worker)
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --maxprocesses 4 --dist loadfile
 
 ## bench: run every benchmark (JSON lines on stdout)
 bench: $(STAMP)
