@@ -113,3 +113,17 @@ def test_state_test_through_the_flat_view():
     env.reset(seed=0)
     assert env.state_space.contains(env.state())
     env.close()
+
+
+def test_an_env_already_made_can_be_wrapped_and_gives_the_same_observations():
+    from gazesim.env import parallel_env
+
+    wrapped = flat_parallel_env(parallel_env("cup-seriation", condition="gaze", **SHORT))
+    made = make()
+    a, _ = wrapped.reset(seed=4)
+    b, _ = made.reset(seed=4)
+    assert set(a) == set(b) and all(np.array_equal(a[k], b[k]) for k in a)
+    with pytest.raises(TypeError, match="scenario must be a built-in name.*not FlatParallelEnv"):
+        parallel_env(made)
+    wrapped.close()
+    made.close()

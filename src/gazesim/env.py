@@ -16,6 +16,7 @@ Example
 from __future__ import annotations
 
 import logging
+import os
 from typing import Any
 
 import numpy as np
@@ -238,6 +239,11 @@ def _spawn_viewer(name: str):
 def _build(
     scenario: str | Scenario, condition: str | None, seed: int | None, overrides: dict[str, Any]
 ) -> Scenario:
+    if not isinstance(scenario, (str, os.PathLike, Scenario)):
+        raise TypeError(
+            f"parallel_env: scenario must be a built-in name, a scenario file's path or a Scenario, "
+            f"not {type(scenario).__name__}"
+        )
     base = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if overrides:
         base = apply_overrides(base, overrides)

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
+from pettingzoo import ParallelEnv
 from pettingzoo.utils.wrappers import BaseParallelWrapper
 
 from gazesim.attention import CONTEXT_POINTS
@@ -189,7 +190,10 @@ class FlatParallelEnv(BaseParallelWrapper):
 
 
 def flat_parallel_env(*args: Any, zero_invisible: bool = False, **kwargs: Any) -> FlatParallelEnv:
-    """:func:`gazesim.env.parallel_env` (same arguments) wrapped in :class:`FlatParallelEnv`."""
+    """:func:`gazesim.env.parallel_env` (same arguments) wrapped in :class:`FlatParallelEnv`;
+    given an env already made (``flat_parallel_env(env)``), that env wrapped."""
     from gazesim.env import parallel_env
 
+    if len(args) == 1 and not kwargs and isinstance(args[0], ParallelEnv):
+        return FlatParallelEnv(args[0], zero_invisible=zero_invisible)
     return FlatParallelEnv(parallel_env(*args, **kwargs), zero_invisible=zero_invisible)
