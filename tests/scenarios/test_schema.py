@@ -156,6 +156,16 @@ BAD = [
                                "position": [0.3, 0.3]}]}},
         ["world", "object id 'Block_Red'"], id="object-id-case",
     ),
+    # numbers past what the weight solver's linear program can hold (was a RuntimeError traceback)
+    pytest.param({"agents": {"imitator": {"attention": {"preset": "gaze", "constraint_gains": {"skin": 2**63}}}}},
+                 ["agents.imitator.attention.constraint_gains.skin", "less than or equal to 1000000"],
+                 id="constraint-gain-past-the-solver"),
+    pytest.param({"agents": {"imitator": {"attention": {"preset": "gaze", "weight_budget": 1e300}}}},
+                 ["agents.imitator.attention.weight_budget", "less than or equal to 1000000"],
+                 id="weight-budget-past-the-solver"),
+    pytest.param({"agents": {"imitator": {"attention": {"preset": "gaze", "gains": {"gaze": 1e300}}}}},
+                 ["agents.imitator.attention.gains.gaze", "less than or equal to 1000000"],
+                 id="unit-gain-past-the-sums"),
 ]
 
 

@@ -66,26 +66,31 @@ class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
+MAX_GAIN = 1e6
+"""The largest gain of a unit or a constraint: far past any scene, short of where the weight
+solver's linear program and the saliency sums lose their precision."""
+
+
 class FeatureGains(_Strict):
     """Gains that scale the solved weights, one per unit of eq. 4 (seed 004)."""
 
-    colour: float = Field(1.0, ge=0.0)
-    motion: float = Field(1.0, ge=0.0)
-    skin: float = Field(1.0, ge=0.0)
-    gaze: float = Field(1.0, ge=0.0, description="gaze following (0: ignore the partner's gaze)")
-    target_colour: float = Field(1.0, ge=0.0)
-    verbal: float = Field(1.0, ge=0.0, description="a stimulus the partner names")
-    task: float = Field(1.0, ge=0.0, description="the agent's own task cues")
+    colour: float = Field(1.0, ge=0.0, le=MAX_GAIN)
+    motion: float = Field(1.0, ge=0.0, le=MAX_GAIN)
+    skin: float = Field(1.0, ge=0.0, le=MAX_GAIN)
+    gaze: float = Field(1.0, ge=0.0, le=MAX_GAIN, description="gaze following (0: ignore the partner's gaze)")
+    target_colour: float = Field(1.0, ge=0.0, le=MAX_GAIN)
+    verbal: float = Field(1.0, ge=0.0, le=MAX_GAIN, description="a stimulus the partner names")
+    task: float = Field(1.0, ge=0.0, le=MAX_GAIN, description="the agent's own task cues")
 
 
 class ConstraintGains(_Strict):
     """Relative margins the weight solver asks of each constraint (seed 004, section 3.2)."""
 
-    skin: float = Field(1.0, gt=0.0)
-    moving: float = Field(1.0, gt=0.0)
-    motion_vs_skin: float = Field(1.0, gt=0.0)
-    gaze_vs_moving: float = Field(1.0, gt=0.0)
-    gaze_vs_hand: float = Field(1.0, gt=0.0)
+    skin: float = Field(1.0, gt=0.0, le=MAX_GAIN)
+    moving: float = Field(1.0, gt=0.0, le=MAX_GAIN)
+    motion_vs_skin: float = Field(1.0, gt=0.0, le=MAX_GAIN)
+    gaze_vs_moving: float = Field(1.0, gt=0.0, le=MAX_GAIN)
+    gaze_vs_hand: float = Field(1.0, gt=0.0, le=MAX_GAIN)
 
 
 class SceneRanges(_Strict):
@@ -129,7 +134,7 @@ class AttentionConfig(_Strict):
     constraints: tuple[ConstraintName, ...] = Field(tuple(CONSTRAINTS), min_length=1)
     constraint_gains: ConstraintGains = Field(default_factory=ConstraintGains)
     gains: FeatureGains = Field(default_factory=FeatureGains)
-    weight_budget: float = Field(10.0, gt=0.0, description="sum of the solved weights")
+    weight_budget: float = Field(10.0, gt=0.0, le=1e6, description="sum of the solved weights")
     min_weight: float = Field(0.5, ge=0.0, description="least solved weight per unit")
     ranges: SceneRanges = Field(default_factory=SceneRanges)
     speed_scale_m_s: float = Field(SPEED_SCALE, gt=0.0, description="speed per unit of motion input")

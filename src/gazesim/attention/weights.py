@@ -135,8 +135,8 @@ def _max_margin(rows: np.ndarray, gains: np.ndarray, budget: float, lower: np.nd
     b_ub = np.append(np.zeros(len(rows)), budget)
     bounds = [(lo, None) for lo in lower] + [(None, None)]
     res = linprog(np.append(np.zeros(k), -1.0), A_ub=a_ub, b_ub=b_ub, bounds=bounds, method="highs")
-    if res.status != 0:  # the problem is always feasible (m is free) and bounded (the budget)
-        raise RuntimeError(f"linprog failed: {res.message}")
+    if res.status != 0:  # feasible (m is free) and bounded (the budget); fails only numerically
+        raise ValueError(f"the weight solver failed for these ranges and gains: {res.message}")
     return res.x[:k], float(res.x[k])
 
 
