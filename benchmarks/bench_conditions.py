@@ -7,7 +7,8 @@ Runs ``cup-seriation`` for every condition and seed (no recording), then measure
 then one line per claim (``"name": "claim.<k>"``, ``"value"``: 1 holds, 0 does not), and the
 claims as a Markdown table on stderr.
 
-Usage: ``python benchmarks/bench_conditions.py [--seeds 50] [--workers 2] [--out DIR]``
+Usage: ``python benchmarks/bench_conditions.py [--seeds 50] [--workers 2] [--out DIR]
+[--physics-hz HZ] [--solver-iterations N]``
 (about 4 s a run on one core; 200 runs).
 """
 
@@ -35,9 +36,12 @@ MEASURES = {
 }
 
 
-def _one(job: tuple[str, int, str]) -> str:
-    condition, seed, out = job
-    result = run_one(resolve(load_scenario("cup-seriation"), condition, seed), Path(out), record=False)
+def _one(job: tuple[str, int, str, dict]) -> str:
+    condition, seed, out, world = job
+    base = load_scenario("cup-seriation")
+    if world:  # a physics trial: the same scenario with other engine settings
+        base = base.model_copy(update={"world": base.world.model_validate({**base.world.model_dump(), **world})})
+    result = run_one(resolve(base, condition, seed), Path(out), record=False)
     return f"{condition} s{seed}: {result.headline}"
 
 
@@ -48,10 +52,14 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--conditions", nargs="*", default=list(CONDITIONS))
     parser.add_argument("--out", type=Path, default=None, help="keep the run folders here")
+    parser.add_argument("--physics-hz", type=int, default=None, help="another physics rate (a trial)")
+    parser.add_argument("--solver-iterations", type=int, default=None, help="other solver iterations (a trial)")
     args = parser.parse_args()
+    world = {k: v for k, v in (("physics_hz", args.physics_hz), ("solver_iterations", args.solver_iterations))
+             if v is not None}
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
-        jobs = [(c, s, str(out)) for c in args.conditions for s in range(args.first_seed, args.first_seed + args.seeds)]
+        jobs = [(c, s, str(out), world) for c in args.conditions for s in range(args.first_seed, args.first_seed + args.seeds)]
         with ProcessPoolExecutor(args.workers) as pool:
             for line in pool.map(_one, jobs):
                 print(line, file=sys.stderr, flush=True)
