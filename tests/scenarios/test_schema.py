@@ -156,6 +156,8 @@ BAD = [
                                "position": [0.3, 0.3]}]}},
         ["world", "object id 'Block_Red'"], id="object-id-case",
     ),
+    pytest.param({"agents": {"imitator": {"attention": {"preset": ["gaze"]}}}},
+                 ["agents.imitator.attention.preset", "Input should be"], id="preset-not-a-name"),
     # numbers past what the weight solver's linear program can hold (was a RuntimeError traceback)
     pytest.param({"agents": {"imitator": {"attention": {"preset": "gaze", "constraint_gains": {"skin": 2**63}}}}},
                  ["agents.imitator.attention.constraint_gains.skin", "less than or equal to 1000000"],

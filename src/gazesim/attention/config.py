@@ -155,8 +155,8 @@ class AttentionConfig(_Strict):
         if not isinstance(data, dict) or data.get("preset") is None:
             return handler(data)
         name = data["preset"]
-        if name not in PRESETS:
-            return handler(data)  # the Literal reports the unknown name
+        if not isinstance(name, str) or name not in PRESETS:
+            return handler(data)  # the Literal reports the unknown name (or a list, a mapping)
         model = handler(_merge(PRESETS[name], data))
         _restore_fields_set(model, data)
         return model
