@@ -158,6 +158,18 @@ BAD = [
     ),
     pytest.param({"agents": {"imitator": {"attention": {"preset": ["gaze"]}}}},
                  ["agents.imitator.attention.preset", "Input should be"], id="preset-not-a-name"),
+    pytest.param(  # 17 shapes in one body crashed pybullet (a segmentation fault) when the world was built
+        {"world": {"cups": [
+            {"id": "cup1", "radius": 0.03, "height": 0.05, "colour": [1, 0, 0], "position": [0.0, 0.1], "wall_pieces": 16},
+        ]}},
+        ["world.cups.0.wall_pieces", "less than or equal to 15"], id="more-cup-pieces-than-pybullet-holds",
+    ),
+    pytest.param(
+        {"world": {"toys": [{"id": "toy", "position": [0.3, 0.3], "parts": [
+            {"size": [0.01, 0.01, 0.01], "offset": [0.0, 0.0, 0.005 + 0.01 * k], "colour": [1, 0, 0]}
+            for k in range(17)]}]}},
+        ["world.toys.0.parts", "at most 16 items"], id="more-toy-parts-than-pybullet-holds",
+    ),
     # numbers past what the weight solver's linear program can hold (was a RuntimeError traceback)
     pytest.param({"agents": {"imitator": {"attention": {"preset": "gaze", "constraint_gains": {"skin": 2**63}}}}},
                  ["agents.imitator.attention.constraint_gains.skin", "less than or equal to 1000000"],

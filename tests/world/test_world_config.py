@@ -68,3 +68,57 @@ def test_mirrored_flips_objects_not_robots() -> None:
         assert b.position == (-a.position[0], a.position[1])
     assert m.humanoids == cfg.humanoids
     assert mirrored(m) == cfg
+
+
+def _seated(*seats: tuple[tuple[float, float], float]) -> WorldConfig:
+    base = WorldConfig().humanoids[0]
+    humans = [base.model_copy(update={"name": f"robot{k}", "position": xy, "yaw_deg": yaw})
+              for k, (xy, yaw) in enumerate(seats)]
+    return WorldConfig.model_validate({**WorldConfig().model_dump(), "humanoids": [h.model_dump() for h in humans]})
+
+
+def test_two_robots_in_one_seat_or_one_in_the_table_are_named() -> None:
+    # torsos are 0.2 m deep (along the facing) and 0.36 m wide; the table top is 0.7 x 1.0 m
+    with pytest.raises(ValidationError, match="humanoids robot0 and robot1 overlap"):
+        _seated(((-0.47, 0.0), 0), ((-0.47, 0.3), 0))  # side by side 0.3 m apart: 0.06 m shared
+    with pytest.raises(ValidationError, match=r"humanoid robot1 at \(0.3, 0.0\): its torso is inside the table top"):
+        _seated(((-0.47, 0.0), 0), ((0.3, 0.0), 180))
+    _seated(((-0.47, 0.0), 0), ((-0.47, 0.37), 0), ((0.46, 0.0), 180))  # 0.37 apart; 0.46 - 0.1 > 0.35
+    # turned 135 degrees a torso reaches 0.1 cos 45 + 0.18 sin 45 = 0.198 m along x
+    _seated(((-0.47, 0.0), 0), ((0.56, 0.0), 135))
+    with pytest.raises(ValidationError, match="robot1 at .* inside the table top"):
+        _seated(((-0.47, 0.0), 0), ((0.54, 0.0), 135))
+
+
+def test_rectangles_overlap_worked_examples() -> None:
+    from gazesim.world.footprint import rectangles_overlap
+
+    unit = ((0.0, 0.0), (0.5, 0.5), 0.0)
+    assert rectangles_overlap(unit, ((0.9, 0.0), (0.5, 0.5), 0.0))
+    assert not rectangles_overlap(unit, ((1.0, 0.0), (0.5, 0.5), 0.0))  # touching
+    # a unit square turned 45 degrees reaches sqrt(2)/2 = 0.707 along x
+    assert rectangles_overlap(unit, ((1.2, 0.0), (0.5, 0.5), 45.0))
+    assert not rectangles_overlap(unit, ((1.21, 0.0), (0.5, 0.5), 45.0))
+    # diagonal neighbours: their bounding boxes overlap, the turned squares do not
+    assert not rectangles_overlap(((0.0, 0.0), (0.5, 0.1), 45.0), ((0.5, -0.5), (0.5, 0.1), 45.0))
+
+
+def test_rectangles_overlap_is_symmetric_and_matches_the_box_test_unturned() -> None:
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from gazesim.world.footprint import Footprint, overlap, rectangles_overlap
+
+    coord, half = st.floats(-2, 2), st.floats(0.01, 1)
+
+    @settings(max_examples=300, deadline=None)
+    @given(coord, coord, half, half, coord, coord, half, half, st.floats(-180, 180), st.floats(-180, 180))
+    def check(ax, ay, ahx, ahy, bx, by, bhx, bhy, ya, yb):
+        a, b = ((ax, ay), (ahx, ahy), ya), ((bx, by), (bhx, bhy), yb)
+        assert rectangles_overlap(a, b) == rectangles_overlap(b, a)
+        boxes = overlap(Footprint("a", (ax, ay), half=(ahx, ahy)), Footprint("b", (bx, by), half=(bhx, bhy)))
+        unturned = rectangles_overlap(((ax, ay), (ahx, ahy), 0.0), ((bx, by), (bhx, bhy), 0.0))
+        if abs(abs(ax - bx) - (ahx + bhx)) > 1e-9 and abs(abs(ay - by) - (ahy + bhy)) > 1e-9:
+            assert unturned == boxes
+
+    check()

@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from gazesim.world.footprint import Footprint, check_layout
+from gazesim.world.footprint import Footprint, check_layout, rectangles_overlap
 
 Unit = Annotated[float, Field(ge=0.0, le=1.0)]
 Positive = Annotated[float, Field(gt=0.0)]
@@ -53,7 +53,9 @@ class CupConfig(_Model):
     position: XY
     wall_thickness: Positive = 0.003
     base_thickness: Positive = 0.006
-    wall_pieces: int = Field(12, ge=6, le=32)
+    # pybullet holds at most 16 shapes in one compound body (MAX_COMPOUND_COLLISION_SHAPES) and
+    # crashes the process past it: the base and 15 wall pieces
+    wall_pieces: int = Field(12, ge=6, le=15)
     mass: Positive = 0.05
 
     @model_validator(mode="after")
@@ -196,7 +198,7 @@ class ToyConfig(_Model):
     proto-objects in one body. ``main`` is the part whose colour perception reports."""
 
     id: ObjectId
-    parts: list[ToyPartConfig] = Field(min_length=1)
+    parts: list[ToyPartConfig] = Field(min_length=1, max_length=16)  # pybullet's most shapes in one body
     position: XY = (0.0, 0.0)
     yaw_deg: float = 0.0
     mass: Positive = 0.1
@@ -238,6 +240,11 @@ class WheeledRobotConfig(_Model):
     colour: RGB = (0.2, 0.2, 0.25)
 
 
+MAX_HUMANOIDS = 14
+"""Humanoids one world can hold: each takes two collision filter bits of its own
+(:mod:`gazesim.world.filters`)."""
+
+
 class WorldConfig(_Model):
     """The whole scene, the physics rate and the simplifications in force.
 
@@ -252,7 +259,7 @@ class WorldConfig(_Model):
     ball: BallConfig | None = BallConfig()
     pedestal: PedestalConfig | None = None
     toys: list[ToyConfig] = Field(default_factory=list)
-    humanoids: list[HumanoidConfig] = Field(default_factory=lambda: default_humanoids())
+    humanoids: list[HumanoidConfig] = Field(default_factory=lambda: default_humanoids(), max_length=MAX_HUMANOIDS)
     wheeled_robot: WheeledRobotConfig | None = None
     physics_hz: int = Field(240, ge=60, le=2000)
     control_hz: int = Field(40, ge=1, le=1000)
@@ -277,7 +284,24 @@ class WorldConfig(_Model):
             raise ValueError(f"duplicate ids: {', '.join(dupes)}")
         check_layout(self.footprints(), self.table.half_extents)
         self._check_supports()
+        self._check_seats()
         return self
+
+    def _check_seats(self) -> None:
+        """No two humanoids' torsos in one place, and none inside the table."""
+        def torso(h: HumanoidConfig):
+            return h.position, (h.torso_depth / 2, h.shoulder_width / 2), h.yaw_deg
+
+        table = ((0.0, 0.0), self.table.half_extents, 0.0)
+        for k, h in enumerate(self.humanoids):
+            if rectangles_overlap(torso(h), table):
+                raise ValueError(f"humanoid {h.name} at {tuple(h.position)}: its torso is inside the table top")
+            for other in self.humanoids[:k]:
+                if rectangles_overlap(torso(h), torso(other)):
+                    raise ValueError(
+                        f"humanoids {other.name} and {h.name} overlap: their torsos ({h.shoulder_width:g} m wide, "
+                        f"{h.torso_depth:g} m deep) share floor at {tuple(other.position)} and {tuple(h.position)}"
+                    )
 
     def _check_supports(self) -> None:
         blocks = {b.id: b for b in self.blocks}

@@ -22,9 +22,11 @@ from dataclasses import dataclass
 
 import pybullet as p
 
+from gazesim.world.config import MAX_HUMANOIDS
+
 STATIC_FILTER = 2
 """Bullet's group of fixed bodies."""
-MAX_BODY_SLOTS = 14
+MAX_BODY_SLOTS = MAX_HUMANOIDS
 """Humanoids a world can hold: two bits each from bit 3 (bits 0 and 1 are Bullet's)."""
 _FIRST_BIT = 3
 TORSO_BITS = sum(1 << (_FIRST_BIT + 2 * k) for k in range(MAX_BODY_SLOTS))

@@ -98,3 +98,24 @@ def clashes(footprints: list[Footprint]) -> list[tuple[str, str]]:
             if overlap(a, b):
                 out.append((a.id, b.id))
     return out
+
+
+def rectangles_overlap(
+    a: tuple[tuple[float, float], tuple[float, float], float],
+    b: tuple[tuple[float, float], tuple[float, float], float],
+) -> bool:
+    """True when two rotated rectangles, each (centre, half sizes, yaw in degrees), intersect
+    (touching is allowed): no separating axis among the four edge directions."""
+    def axes(yaw: float) -> tuple[tuple[float, float], tuple[float, float]]:
+        c, s = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+        return (c, s), (-s, c)
+
+    (ca, ha, ya), (cb, hb, yb) = a, b
+    ua, ub = axes(ya), axes(yb)
+    d = (cb[0] - ca[0], cb[1] - ca[1])
+    for ax in (*ua, *ub):
+        reach_a = sum(h * abs(u[0] * ax[0] + u[1] * ax[1]) for h, u in zip(ha, ua))
+        reach_b = sum(h * abs(u[0] * ax[0] + u[1] * ax[1]) for h, u in zip(hb, ub))
+        if abs(d[0] * ax[0] + d[1] * ax[1]) >= reach_a + reach_b - 1e-12:
+            return False
+    return True
