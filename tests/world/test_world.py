@@ -121,3 +121,20 @@ def test_same_config_gives_identical_states() -> None:
         assert np.array_equal(first, run(b))
         a.reset()
         assert np.array_equal(first, run(a))
+
+
+def test_a_robot_whose_urdf_is_long_loads() -> None:
+    # pybullet reads a URDF line in pieces of 8,192 characters: written on one line, this robot's
+    # (visual search's Babybot with a neck of 0.014000000000000002 m) had a piece end inside a
+    # colour attribute and failed to load
+    from gazesim.scenarios import load_scenario
+    from gazesim.world.humanoid_urdf import humanoid_urdf
+
+    babybot = load_scenario("visual-search").world.humanoids[0]
+    odd = babybot.model_copy(update={"neck_length": 0.014000000000000002})
+    assert len(humanoid_urdf(odd)) > 8_192
+    base = WorldConfig()
+    cfg = WorldConfig.model_validate({**base.model_dump(), "humanoids": [odd.model_dump()]})
+    with World(cfg) as world:
+        world.step_physics()
+        assert world.humanoid(odd.name).neck_angles().shape == (2,)

@@ -122,3 +122,17 @@ def test_rectangles_overlap_is_symmetric_and_matches_the_box_test_unturned() -> 
             assert unturned == boxes
 
     check()
+
+
+def test_a_robot_out_of_reach_of_the_table_is_named() -> None:
+    # shoulders 1.42 m above the top (2.16 - 0.74), arms 0.34 + 0.32 = 0.66 m
+    base = WorldConfig()
+    far = base.humanoids[1].model_copy(update={"shoulder_height": 2.16})
+    data = {**base.model_dump(), "humanoids": [base.humanoids[0].model_dump(), far.model_dump()]}
+    with pytest.raises(ValidationError, match="humanoid imitator cannot reach the table top: .* shoulders 1.42 m above it"):
+        WorldConfig.model_validate(data)
+    # 1.5 m from the table's edge at the usual height
+    away = base.humanoids[1].model_copy(update={"position": (1.85, 0.0)})
+    data["humanoids"][1] = away.model_dump()
+    with pytest.raises(ValidationError, match="it is 1.5 m from its edge"):
+        WorldConfig.model_validate(data)

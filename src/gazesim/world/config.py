@@ -296,6 +296,15 @@ class WorldConfig(_Model):
         for k, h in enumerate(self.humanoids):
             if rectangles_overlap(torso(h), table):
                 raise ValueError(f"humanoid {h.name} at {tuple(h.position)}: its torso is inside the table top")
+            hx, hy = self.table.half_extents
+            gap = math.hypot(max(abs(h.position[0]) - hx, 0.0), max(abs(h.position[1]) - hy, 0.0))
+            reach = h.upper_arm + h.forearm + h.shoulder_width / 2
+            if math.hypot(gap, h.shoulder_height - self.table.height) >= reach:
+                raise ValueError(
+                    f"humanoid {h.name} cannot reach the table top: it is {gap:.3g} m from its edge and its "
+                    f"shoulders {h.shoulder_height - self.table.height:.3g} m above it, its arms "
+                    f"{h.upper_arm + h.forearm:.3g} m long"
+                )
             for other in self.humanoids[:k]:
                 if rectangles_overlap(torso(h), torso(other)):
                     raise ValueError(

@@ -173,7 +173,11 @@ def humanoid_urdf(cfg: HumanoidConfig, filt: BodyFilter | None = None) -> str:
     (default slot 0) sets the collision filter bits of its body."""
     filt = filt if filt is not None else BodyFilter(0)
     parts = [_torso(cfg, filt), _head(cfg, filt), _arm(cfg, "left", filt), _arm(cfg, "right", filt)]
-    return f'<?xml version="1.0"?><robot name="{cfg.name}">{"".join(parts)}</robot>'
+    text = f'<?xml version="1.0"?><robot name="{cfg.name}">{"".join(parts)}</robot>'
+    # one element a line: pybullet reads a line in pieces of 8,192 characters and a piece that
+    # ends inside an attribute fails to parse (a robot with fingers and a neck of
+    # 0.014000000000000002 m came to 9,053 characters on one line)
+    return text.replace("><", ">\n<")
 
 
 def rest_angles() -> dict[str, float]:

@@ -188,7 +188,10 @@ class PostureSampler:
             q = arm_posture(self._rng.uniform(self.LOW, self.HIGH))
             if self.safe(q):
                 return q
-        raise RuntimeError("no safe arm posture found")
+        raise RuntimeError(
+            f"no arm posture in 10,000 draws puts {self._body.name}'s {self._hand} hand {self.heights[0]:g}-"
+            f"{self.heights[1]:g} m above the table top over the workspace {WORKSPACE}: is the table within its reach?"
+        )
 
     def near(self, q: np.ndarray, sigma_deg: float = 5.0) -> np.ndarray:
         """A Gaussian step from ``q`` (001: zero mean, 5 degrees), kept when safe; else uniform."""
