@@ -8,10 +8,11 @@ commands each agent's motor controller received, at the ticks it received them, 
 each head turned to — with the motor controllers running them (IK included), as in the env.
 
 Prints JSON lines ``{"name", "value", "unit"}``: ``env_real_time_factor``,
-``env_physics_only_real_time_factor``, ``env_ratio_to_physics``, ``env_steps_per_second`` and a
+``env_physics_only_real_time_factor``, ``env_ratio_to_physics``, ``env_engine_only_real_time_factor``
+(the ``step_physics`` calls of the replay alone), ``env_steps_per_second`` and a
 whole ``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables.
 
-Usage: ``python benchmarks/bench_env.py [--repeats N] [--imitators 1 2 4 8]``
+Usage: ``python benchmarks/bench_env.py [--repeats N] [--imitators 1 2 4 8] [--physics-hz HZ]``
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from gazesim.agents.motor import MotorController
 from gazesim.env import parallel_env
 from gazesim.runner import run_one
 from gazesim.scenarios import load_scenario, resolve
+from gazesim.scenarios.loader import apply_overrides
 from gazesim.world import World
 from gazesim.world.humanoid import Humanoid
 
@@ -101,11 +103,14 @@ def env_loop(scenario: str = "cup-seriation", tape: Tape | None = None, **overri
     return wall, simulated, ticks
 
 
-def physics_only(tape: Tape, ticks: int) -> tuple[float, float]:
-    """Wall and simulated seconds of the same episode's physics and motor control alone."""
-    scenario = resolve(load_scenario("cup-seriation"), "gaze", 0)
+def physics_only(tape: Tape, ticks: int, **overrides) -> tuple[float, float, float]:
+    """Wall and simulated seconds of the same episode's physics and motor control alone, and
+    the wall seconds of its ``step_physics`` calls alone (the engine and its per-step hooks)."""
+    base = load_scenario("cup-seriation")
+    scenario = resolve(apply_overrides(base, overrides) if overrides else base, "gaze", 0)
     world = World(scenario.world)
     hz = scenario.world.control_hz
+    engine = 0.0
     start = time.perf_counter()
     world.reset()
     controllers = {name: MotorController(world, name) for name in scenario.agents}
@@ -115,14 +120,16 @@ def physics_only(tape: Tape, ticks: int) -> tuple[float, float]:
             controllers[name].command(schema, **kwargs)
         for ctrl in controllers.values():
             ctrl.update(tick / hz)
+        before = time.perf_counter()
         world.step_physics(scenario.world.substeps)
+        engine += time.perf_counter() - before
         tape.apply(world, tick + 1)
     wall = time.perf_counter() - start
     same = tape.final_state is not None and (world.state_vector() == tape.final_state).all()
     world.close()
     if not same:
         raise SystemExit("the physics-only replay did not end in the env's final state: not the same episode")
-    return wall, ticks / hz
+    return wall, ticks / hz, engine
 
 
 SEATS = [  # the first is crowded-table's imitator; the table is 0.7 x 1.8 m
@@ -183,19 +190,26 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="episodes per figure (median)")
     parser.add_argument("--imitators", type=int, nargs="*", default=[], help="crowded tables to run")
+    parser.add_argument("--physics-hz", type=int, default=None,
+                        help="the seriation at another physics rate (a trial; the whole run and crowded tables keep 240)")
     args = parser.parse_args()
-    env_rates, physics_rates, steps = [], [], []
+    overrides = {"world": {"physics_hz": args.physics_hz}} if args.physics_hz else {}
+    env_rates, physics_rates, engine_rates, steps = [], [], [], []
     for _ in range(args.repeats):
         with Tape() as tape:
-            wall, simulated, ticks = env_loop(tape=tape)
+            wall, simulated, ticks = env_loop(tape=tape, **overrides)
         env_rates.append(simulated / wall)
         steps.append(ticks / wall)
-        p_wall, p_sim = physics_only(tape, ticks)
+        p_wall, p_sim, engine = physics_only(tape, ticks, **overrides)
         physics_rates.append(p_sim / p_wall)
+        engine_rates.append(p_sim / engine)
     env_rate, physics_rate = statistics.median(env_rates), statistics.median(physics_rates)
     emit("env_real_time_factor", env_rate, "simulated s / wall s")
     emit("env_physics_only_real_time_factor", physics_rate, "simulated s / wall s")
     emit("env_ratio_to_physics", env_rate / physics_rate, "env rate / physics-only rate")
+    # the ceiling: the engine's steps alone (stepSimulation at physics_hz and its hooks: held
+    # objects, welds), without the motor control the physics-only figure includes
+    emit("env_engine_only_real_time_factor", statistics.median(engine_rates), "simulated s / wall s")
     emit("env_steps_per_second", statistics.median(steps), "control ticks/s")
     wall, factor = whole_run()
     emit("run_cup_seriation_gaze_seed0_wall", wall, "s")
