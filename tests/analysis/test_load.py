@@ -60,7 +60,32 @@ def _drop_column(folder):
     tl.to_parquet(folder / "timeline.parquet")
 
 
+def _edit_timeline(edit):
+    def damage(folder):
+        import pandas as pd
+
+        tl = pd.read_parquet(folder / "timeline.parquet")
+        edit(tl)
+        tl.to_parquet(folder / "timeline.parquet")
+    return damage
+
+
+def _nan_times(tl):
+    tl["t"] = float("nan")  # was an IndexError traceback deep in the report
+
+
+def _times_backwards(tl):
+    tl["t"] = tl["t"].to_numpy()[::-1].copy()
+
+
+def _negative_step(tl):
+    tl.loc[0, "step"] = -1
+
+
 @pytest.mark.parametrize("damage, file, message", [
+    pytest.param(_edit_timeline(_nan_times), "timeline.parquet", "column 't' must hold finite", id="nan-times"),
+    pytest.param(_edit_timeline(_times_backwards), "timeline.parquet", "not in time order", id="times-backwards"),
+    pytest.param(_edit_timeline(_negative_step), "timeline.parquet", "column 'step' must hold whole", id="negative-step"),
     pytest.param(_corrupt_json, "summary.json", "not valid JSON", id="corrupt-summary"),
     pytest.param(_drop_fixations, "fixations.parquet", "missing", id="missing-fixations"),
     pytest.param(_drop_column, "timeline.parquet", "lacks column", id="missing-column"),

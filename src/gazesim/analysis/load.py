@@ -133,6 +133,19 @@ def _require(table: pd.DataFrame, columns: Iterable[str], path: Path) -> None:
         raise LoadError(path, f"lacks column(s) {missing}")
 
 
+def _check_clock(timeline: pd.DataFrame, path: Path) -> None:
+    """``step`` whole and >= 0, ``t`` finite, and each agent's rows in time order (what every
+    measure of :mod:`gazesim.analysis` assumes)."""
+    step, t = timeline["step"], timeline["t"]
+    if not pd.api.types.is_integer_dtype(step) or (step < 0).any():
+        raise LoadError(path, "column 'step' must hold whole numbers >= 0")
+    if not pd.api.types.is_numeric_dtype(t) or not np.isfinite(t.to_numpy(float)).all():
+        raise LoadError(path, "column 't' must hold finite numbers (seconds)")
+    for agent, rows in timeline.groupby("agent", sort=False):
+        if not rows["t"].is_monotonic_increasing:
+            raise LoadError(path, f"the rows of agent {agent!r} are not in time order (column 't')")
+
+
 def load_run(path: Path | str) -> Run:
     """Load one run folder.
 
@@ -165,6 +178,7 @@ def load_run(path: Path | str) -> Run:
         timeline["seed"] = timeline["seed"].astype(np.int64)
     except (TypeError, ValueError) as exc:
         raise LoadError(tl_path, f"column 'seed' must hold integers ({exc})") from exc
+    _check_clock(timeline, tl_path)
     fx_path = path / FIXATIONS_FILE
     fixations = _read_parquet(fx_path)
     _require(fixations, FIXATION_COLUMNS, fx_path)
