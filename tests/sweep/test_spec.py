@@ -73,6 +73,13 @@ def test_unknown_condition_and_stray_label_are_reported(tmp_path):
     assert "labels.agents.imitator.stage: not a swept path" in str(err.value)
 
 
+
+def test_a_condition_that_is_not_a_name_is_reported(tmp_path):
+    # a list as a condition was an unhashable-type traceback
+    text = TINY.replace("[gaze, no-gaze]", "[gaze, [1]]")
+    with pytest.raises(SweepError, match=r"unknown condition \[1\]"):
+        load_sweep(write_sweep(tmp_path, text))
+
 def test_every_valid_path_passes_and_leaves_are_reachable():
     scenario = load_scenario("cup-seriation")
     paths = valid_paths(scenario)

@@ -196,7 +196,7 @@ def check_sweep(spec: SweepSpec, scenario: Scenario, label: str) -> None:
             problems.append(f"  {where}: {reason}")
     conditions = list(spec.grid.get(CONDITION, [])) + [p[CONDITION] for p in spec.points if CONDITION in p]
     for cond in conditions:
-        if cond not in scenario.conditions:
+        if not isinstance(cond, str) or cond not in scenario.conditions:
             near = difflib.get_close_matches(str(cond), list(scenario.conditions), n=1)
             did = f" (did you mean '{near[0]}'?)" if near else ""
             problems.append(f"  condition: unknown condition {cond!r}{did}; {scenario.name} has {', '.join(scenario.conditions)}")
