@@ -200,3 +200,15 @@ def test_validate_a_file_that_is_not_utf8_is_a_one_line_error(tmp_path, short_fi
     assert lines[0].startswith(f"error: {latin1}: not a UTF-8 text file")
     assert lines[1].startswith(f"error: {binary}: not a UTF-8 text file (byte 0 is 0xff)")
     assert f"{short_file}: ok" in result.stdout
+
+
+def test_an_output_path_that_cannot_be_written_is_a_one_line_error(tmp_path, short_file):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    for args in (["run", str(short_file), "-c", "gaze", "-o", str(blocker / "runs")],
+                 ["schema", "--out", str(blocker / "schema.json")]):
+        result = gazesim(*args)
+        assert result.returncode == 2, (args, result.stderr)
+        assert "Traceback" not in result.stderr
+        assert f"error: {blocker}" in result.stderr and "Not a directory" in result.stderr
+    assert blocker.read_text() == "not a folder"

@@ -326,4 +326,9 @@ def _atomic_write(path: Path, text: str) -> None:
 
 def main() -> None:
     """Entry point of the console script and ``python -m gazesim``."""
-    app()
+    try:
+        app()
+    except OSError as exc:  # an output path that cannot be made or written: the user's path, not a bug
+        where = f"{exc.filename}: " if exc.filename else ""
+        errors.print(f"[bold red]error:[/] {escape(where + (exc.strerror or str(exc)))}", highlight=False)
+        sys.exit(2)
