@@ -7,8 +7,10 @@ demonstrator's moving hand), as in a run. Physics at 240 Hz. Prints one JSON lin
 the first is the headline:
 ``{"name": "world_realtime_factor", "value": ..., "unit": "sim s / wall s"}``; then the cost
 of one ``perceive`` call (and its rays), the physics of that run per step and as a real-time
-factor, and the resting scene's physics alone. No attention or policies: ``bench_env.py``
-measures the whole env loop.
+factor, and the resting scene's physics alone, then what one physics step of the resting scene
+costs without the humanoids, without the cups, with the robots' motors off and with 10 solver
+iterations (``world_resting_step_us_*``). No attention or policies: ``bench_env.py`` measures the
+whole env loop.
 
 Usage: ``python benchmarks/bench_world.py [--repeats N]``
 """
@@ -99,6 +101,38 @@ def physics_only(seconds: float = 5.0) -> float:
     return seconds / wall
 
 
+def step_cost_us(config: WorldConfig, *, motors: bool = True, steps: int = 1200) -> float:
+    """Microseconds of one ``stepSimulation`` of a resting scene (after a second of settling);
+    ``motors=False`` switches the robots' joint motors off (zero force)."""
+    world = World(config)
+    c = world.client_id
+    if not motors:
+        for h in world.humanoids:
+            n = p.getNumJoints(h.uid, physicsClientId=c)
+            p.setJointMotorControlArray(h.uid, list(range(n)), p.VELOCITY_CONTROL, forces=[0.0] * n, physicsClientId=c)
+    for _ in range(world.physics_hz):
+        p.stepSimulation(physicsClientId=c)
+    start = time.perf_counter()
+    for _ in range(steps):
+        p.stepSimulation(physicsClientId=c)
+    cost = 1e6 * (time.perf_counter() - start) / steps
+    world.close()
+    return cost
+
+
+def scene_parts() -> None:
+    """What a physics step of the resting scene costs, part by part (median of 3)."""
+    full = WorldConfig()
+    scenes = {
+        "full": (full, True), "no_humanoids": (full.model_copy(update={"humanoids": []}), True),
+        "no_cups": (full.model_copy(update={"cups": []}), True), "motors_off": (full, False),
+        "solver_iterations_10": (full.model_copy(update={"solver_iterations": 10}), True),
+    }
+    for name, (cfg, motors) in scenes.items():
+        cost = float(np.median([step_cost_us(cfg, motors=motors) for _ in range(3)]))
+        emit(f"world_resting_step_us_{name}", cost, "us per physics step (resting scene)")
+
+
 def emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}))
 
@@ -116,6 +150,7 @@ def main() -> None:
     emit("world_run_physics_realtime_factor", best.sim / best.physics, "sim s / wall s (seriation physics only)")
     emit("world_physics_realtime_factor", physics_only(), "sim s / wall s (resting scene)")
     emit("world_seriation_success", float(np.mean([r.ok for r in runs])), "fraction")
+    scene_parts()
 
 
 if __name__ == "__main__":
