@@ -190,7 +190,8 @@ class PostureSampler:
                 return q
         raise RuntimeError(
             f"no arm posture in 10,000 draws puts {self._body.name}'s {self._hand} hand {self.heights[0]:g}-"
-            f"{self.heights[1]:g} m above the table top over the workspace {WORKSPACE}: is the table in front of it and within its reach?"
+            f"{self.heights[1]:g} m above the table top over the workspace {WORKSPACE}: "
+            "is the table in front of it and within its reach?"
         )
 
     def near(self, q: np.ndarray, sigma_deg: float = 5.0) -> np.ndarray:
