@@ -14,9 +14,9 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $(STAMP)
 
-## run: set up and run the main job (the cup-seriation scenario, all four conditions)
+## run: set up and run the main job (the cup-seriation scenario, all four conditions, one process per core)
 run: $(STAMP)
-	$(BIN)/gazesim run cup-seriation
+	$(BIN)/gazesim run cup-seriation --workers 0
 
 ## test: set up and run the test suite (one worker per core, at most 4; a test file stays on one worker)
 test: $(STAMP)

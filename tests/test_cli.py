@@ -212,3 +212,15 @@ def test_an_output_path_that_cannot_be_written_is_a_one_line_error(tmp_path, sho
         assert "Traceback" not in result.stderr
         assert f"error: {blocker}" in result.stderr and "Not a directory" in result.stderr
     assert blocker.read_text() == "not a folder"
+
+
+def test_runs_on_a_pool_write_the_same_folders_as_one_after_another(tmp_path, short_file):
+    one, pool = tmp_path / "one", tmp_path / "pool"
+    assert gazesim("run", str(short_file), "-o", str(one), "--no-report").returncode == 0
+    result = gazesim("run", str(short_file), "-j", "2", "-o", str(pool))
+    assert result.returncode == 0, result.stderr
+    assert "2 runs on 2 local processes" in result.stdout and "[2/2] short-seriation/" in result.stdout
+    for run in ("gaze-s0", "no-gaze-s0"):
+        for name in ("timeline.parquet", "fixations.parquet", "summary.json", "scenario.yaml"):
+            assert (one / "short-seriation" / run / name).read_bytes() == (pool / "short-seriation" / run / name).read_bytes()
+    assert (pool / "short-seriation" / "report.html").is_file()

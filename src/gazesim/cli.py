@@ -94,6 +94,7 @@ def run_cmd(
     seed: Annotated[Optional[list[int]], typer.Option("--seed", "-s", help="seed to run (repeatable)", min=0, max=2**63 - 1)] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="folder for the run folders")] = Path("runs"),
     report: Annotated[bool, typer.Option("--report/--no-report", help="write the HTML report")] = True,
+    workers: Annotated[int, typer.Option("--workers", "-j", min=0, help="runs at once (0: one per core); 1 runs them one after another")] = 1,
 ) -> None:
     """Run a scenario's conditions and seeds; write a run folder per run and a report."""
     from gazesim.runner import run_one
@@ -118,13 +119,20 @@ def run_cmd(
     _check_runnable(runs)
     results = []
     try:
-        for resolved in runs:
+        pooled = workers != 1 and len(runs) > 1
+        if pooled:
+            results = _run_in_pool(runs, out, workers)
+        for resolved in runs if not pooled else []:
             label = escape(f"{resolved.name} {resolved.condition} seed {resolved.seed}")
             with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"), TimeElapsedColumn(), console=console, transient=False) as bar:
                 task = bar.add_task(label, total=None)
                 results.append(run_one(resolved, out, on_tick=lambda i, n: bar.update(task, completed=i, total=n)))
                 bar.update(task, completed=bar.tasks[0].total or 1, total=bar.tasks[0].total or 1)
     except KeyboardInterrupt:
+        if pooled:
+            errors.print(escape(f"interrupted: the runs listed as finished are complete under {out}; "
+                                "those in flight were removed"), highlight=False)
+            raise typer.Exit(code=130)
         errors.print(f"interrupted: {len(results)} of {len(runs)} runs complete; the unfinished run was removed")
         _print_results(results)
         raise typer.Exit(code=130)
@@ -134,6 +142,28 @@ def run_cmd(
         _report([r.path for r in results if r.ok], target)
     if not all(r.ok for r in results):
         raise typer.Exit(code=1)
+
+
+def _run_in_pool(runs, out: Path, workers: int) -> list:
+    """The runs on a pool of local processes (the sweeps' own): the same run folders, byte for
+    byte, as one after another; a line per finished run, results in the order of ``runs``."""
+    from gazesim.runner import RunResult, run_folder_name
+    from gazesim.sweep.backends import LocalBackend
+    from gazesim.sweep.worker import RunTask
+
+    tasks = [RunTask(key=f"{r.name}/{run_folder_name(r)}", point="", scenario=r.model_dump(mode="json"),
+                     runs_root=str(out), record=True) for r in runs]
+    done: dict[str, object] = {}
+
+    def on_done(outcome) -> None:
+        done[outcome.key] = outcome
+        console.print(escape(f"[{len(done)}/{len(tasks)}] {outcome.key}: {outcome.headline}"), highlight=False)
+
+    backend = LocalBackend(workers or None)
+    console.print(f"{len(tasks)} runs on {backend.workers} local processes", highlight=False)
+    backend.run(tasks, on_done)
+    return [RunResult(r.name, r.condition, r.seed, out / t.key, done[t.key].ok, done[t.key].headline)
+            for r, t in zip(runs, tasks, strict=True)]
 
 
 def _check_runnable(runs) -> None:
