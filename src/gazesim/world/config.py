@@ -288,13 +288,15 @@ class WorldConfig(_Model):
         return self
 
     def _check_seats(self) -> None:
-        """No two humanoids' torsos in one place, and none inside the table."""
+        """No two humanoids' torsos in one place, none inside the table, and the table top within
+        each one's reach."""
         def torso(h: HumanoidConfig):
             return h.position, (h.torso_depth / 2, h.shoulder_width / 2), h.yaw_deg
 
         table = ((0.0, 0.0), self.table.half_extents, 0.0)
         for k, h in enumerate(self.humanoids):
-            if rectangles_overlap(torso(h), table):
+            below_top = h.shoulder_height - h.torso_height < self.table.height  # not a torso above a low table
+            if below_top and rectangles_overlap(torso(h), table):
                 raise ValueError(f"humanoid {h.name} at {tuple(h.position)}: its torso is inside the table top")
             hx, hy = self.table.half_extents
             gap = math.hypot(max(abs(h.position[0]) - hx, 0.0), max(abs(h.position[1]) - hy, 0.0))
