@@ -24,7 +24,7 @@ from pathlib import Path
 from gazesim.analysis import bootstrap_ci, load_runs
 from gazesim.analysis.claims import claims, run_measures
 from gazesim.runner import run_one
-from gazesim.scenarios import load_scenario, resolve
+from gazesim.scenarios import apply_overrides, load_scenario, resolve
 
 CONDITIONS = ("gaze", "low-gain", "no-gaze", "scan")
 MEASURES = {
@@ -40,7 +40,7 @@ def _one(job: tuple[str, int, str, dict]) -> str:
     condition, seed, out, world = job
     base = load_scenario("cup-seriation")
     if world:  # a physics trial: the same scenario with other engine settings
-        base = base.model_copy(update={"world": base.world.model_validate({**base.world.model_dump(), **world})})
+        base = apply_overrides(base, {"world": world})
     result = run_one(resolve(base, condition, seed), Path(out), record=False)
     return f"{condition} s{seed}: {result.headline}"
 

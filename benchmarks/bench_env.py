@@ -29,8 +29,7 @@ import numpy as np
 from gazesim.agents.motor import MotorController
 from gazesim.env import parallel_env
 from gazesim.runner import run_one
-from gazesim.scenarios import load_scenario, resolve
-from gazesim.scenarios.loader import apply_overrides
+from gazesim.scenarios import apply_overrides, load_scenario, resolve
 from gazesim.world import World
 from gazesim.world.humanoid import Humanoid
 

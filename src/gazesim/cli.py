@@ -34,8 +34,18 @@ class UserError(Exception):
     """A mistake in what the user asked for; printed without a traceback, exit 2."""
 
 
+def _say(text: str, *, err: bool = False) -> None:
+    """Print a plain line: no rich markup or highlighting, so paths and names come out as given."""
+    (errors if err else console).print(text, markup=False, highlight=False)
+
+
+def _error(message: str) -> None:
+    """Print ``error: message`` on stderr (the message is plain text)."""
+    errors.print(f"[bold red]error:[/] {escape(message)}", highlight=False)
+
+
 def _fail(message: str) -> None:
-    errors.print(f"[bold red]error:[/] {escape(message)}", highlight=False, markup=True, soft_wrap=True)
+    _error(message)
     raise typer.Exit(code=2)
 
 
@@ -61,10 +71,10 @@ def validate_cmd(files: Annotated[list[str], typer.Argument(help="scenario files
         try:
             scenario = load_scenario(ref)
         except ScenarioError as exc:
-            errors.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
+            _error(str(exc))
             bad += 1
             continue
-        console.print(f"{escape(str(ref))}: ok ({escape(scenario.name)}: {len(scenario.conditions)} conditions, seeds {scenario.seeds})", highlight=False)
+        _say(f"{ref}: ok ({scenario.name}: {len(scenario.conditions)} conditions, seeds {scenario.seeds})")
     if bad:
         raise typer.Exit(code=2)
 
@@ -79,7 +89,7 @@ def schema_cmd(out: Annotated[Optional[Path], typer.Option("--out", help="write 
         sys.stdout.write(text + "\n")
     else:
         _atomic_write(out, text + "\n")
-        console.print(f"wrote {escape(str(out))}", highlight=False)
+        _say(f"wrote {out}")
 
 
 ALL_SYSTEMS = ("cup-seriation", "visual-search", "block-transport", "ball-approach")
@@ -106,7 +116,7 @@ def run_cmd(
     if all_systems:
         missing = [n for n in ALL_SYSTEMS if n not in refs]
         if missing:
-            errors.print(escape(f"not built in yet, left out: {', '.join(missing)}"), highlight=False)
+            _say(f"not built in yet, left out: {', '.join(missing)}", err=True)
     runs = []
     try:
         for ref in refs:
@@ -130,10 +140,10 @@ def run_cmd(
                 bar.update(task, completed=bar.tasks[0].total or 1, total=bar.tasks[0].total or 1)
     except KeyboardInterrupt:
         if pooled:
-            errors.print(escape(f"interrupted: the runs listed as finished are complete under {out}; "
-                                "those in flight were removed"), highlight=False)
+            _say(f"interrupted: the runs listed as finished are complete under {out}; those in flight were removed",
+                 err=True)
             raise typer.Exit(code=130)
-        errors.print(f"interrupted: {len(results)} of {len(runs)} runs complete; the unfinished run was removed")
+        _say(f"interrupted: {len(results)} of {len(runs)} runs complete; the unfinished run was removed", err=True)
         _print_results(results)
         raise typer.Exit(code=130)
     _print_results(results)
@@ -157,10 +167,10 @@ def _run_in_pool(runs, out: Path, workers: int) -> list:
 
     def on_done(outcome) -> None:
         done[outcome.key] = outcome
-        console.print(escape(f"[{len(done)}/{len(tasks)}] {outcome.key}: {outcome.headline}"), highlight=False)
+        _say(f"[{len(done)}/{len(tasks)}] {outcome.key}: {outcome.headline}")
 
     backend = LocalBackend(workers or None)
-    console.print(f"{len(tasks)} runs on {backend.workers} local processes", highlight=False)
+    _say(f"{len(tasks)} runs on {backend.workers} local processes")
     backend.run(tasks, on_done)
     return [RunResult(r.name, r.condition, r.seed, out / t.key, done[t.key].ok, done[t.key].headline)
             for r, t in zip(runs, tasks, strict=True)]
@@ -195,7 +205,7 @@ def train_cmd(
             folder = task_class(resolved.task.kind).train(resolved, out, settings=settings)
     except (ScenarioError, TaskNotReady) as exc:
         _fail(str(exc))
-    console.print(f"trained: {escape(str(folder))}", highlight=False)
+    _say(f"trained: {folder}")
 
 
 def _print_results(results) -> None:
@@ -217,7 +227,7 @@ def _report(paths: list[Path], out: Path) -> None:
         html, markdown = write_report(paths, out)
     except AnalysisError as exc:
         _fail(str(exc))
-    console.print(f"report: {escape(str(html))} (Markdown: {escape(str(markdown))})", highlight=False)
+    _say(f"report: {html} (Markdown: {markdown})")
 
 
 def _terminate_as_interrupt(signum, frame) -> None:
@@ -266,16 +276,16 @@ def sweep_cmd(
         except SweepInterrupted as exc:
             bar.stop()
             r = exc.result
-            errors.print(f"interrupted: {r.counts['ok']} of {len(r.plan.runs)} runs complete in {escape(str(r.folder))}; "
-                         f"the runs in flight were lost. Continue with: gazesim sweep {escape(str(r.folder))} --resume", highlight=False)
+            _say(f"interrupted: {r.counts['ok']} of {len(r.plan.runs)} runs complete in {r.folder}; "
+                 f"the runs in flight were lost. Continue with: gazesim sweep {r.folder} --resume", err=True)
             raise typer.Exit(code=130)
         finally:
             signal.signal(signal.SIGTERM, previous)
     c = result.counts
     rate = 60.0 * result.ran / result.elapsed_s if result.elapsed_s > 0 and result.ran else 0.0
-    console.print(f"sweep {escape(result.plan.spec.name)}: {c['ok']} ok, {c['failed']} failed, {c['pending']} pending "
-                  f"({result.ran} run now, {result.skipped} complete already; {rate:.1f} runs/min on "
-                  f"{result.backend} × {result.workers}); folder {escape(str(result.folder))}", highlight=False)
+    _say(f"sweep {result.plan.spec.name}: {c['ok']} ok, {c['failed']} failed, {c['pending']} pending "
+         f"({result.ran} run now, {result.skipped} complete already; {rate:.1f} runs/min on "
+         f"{result.backend} × {result.workers}); folder {result.folder}")
     if report and c["ok"]:
         from gazesim.analysis import AnalysisError
         from gazesim.analysis.sweep_report import write_sweep_report
@@ -284,7 +294,7 @@ def sweep_cmd(
             html, md = write_sweep_report(result.folder)
         except AnalysisError as exc:
             _fail(str(exc))
-        console.print(f"sweep report: {escape(str(html))} (Markdown: {escape(str(md))})", highlight=False)
+        _say(f"sweep report: {html} (Markdown: {md})")
     if c["failed"] or c["pending"]:
         raise typer.Exit(code=1)
 
@@ -307,7 +317,7 @@ def report_cmd(
             html, markdown = write_sweep_report(paths[0], out)
         except AnalysisError as exc:
             _fail(str(exc))
-        console.print(f"sweep report: {escape(str(html))} (Markdown: {escape(str(markdown))})", highlight=False)
+        _say(f"sweep report: {html} (Markdown: {markdown})")
         return
     _report(list(paths), out)
 
@@ -322,7 +332,7 @@ def view_cmd(run: Annotated[Path, typer.Argument(help="a run folder")]) -> None:
     except RecordingError as exc:
         _fail(str(exc))
     if message:
-        console.print(escape(message), highlight=False)
+        _say(message)
 
 
 @app.command("export")
@@ -345,7 +355,7 @@ def export_cmd(
     except AnalysisError as exc:
         _fail(str(exc))
     for path in written:
-        console.print(f"wrote {escape(str(path))}", highlight=False)
+        _say(f"wrote {path}")
 
 
 def _atomic_write(path: Path, text: str) -> None:
@@ -359,6 +369,5 @@ def main() -> None:
     try:
         app()
     except OSError as exc:  # an output path that cannot be made or written: the user's path, not a bug
-        where = f"{exc.filename}: " if exc.filename else ""
-        errors.print(f"[bold red]error:[/] {escape(where + (exc.strerror or str(exc)))}", highlight=False)
+        _error((f"{exc.filename}: " if exc.filename else "") + (exc.strerror or str(exc)))
         sys.exit(2)

@@ -141,9 +141,10 @@ def _check_clock(timeline: pd.DataFrame, path: Path) -> None:
         raise LoadError(path, "column 'step' must hold whole numbers >= 0")
     if not pd.api.types.is_numeric_dtype(t) or not np.isfinite(t.to_numpy(float)).all():
         raise LoadError(path, "column 't' must hold finite numbers (seconds)")
-    for agent, rows in timeline.groupby("agent", sort=False):
-        if not rows["t"].is_monotonic_increasing:
-            raise LoadError(path, f"the rows of agent {agent!r} are not in time order (column 't')")
+    backwards = timeline.groupby("agent", sort=False)["t"].diff() < 0
+    if backwards.any():
+        agent = timeline.loc[backwards, "agent"].iloc[0]
+        raise LoadError(path, f"the rows of agent {agent!r} are not in time order (column 't')")
 
 
 def load_run(path: Path | str) -> Run:

@@ -293,12 +293,12 @@ class WorldConfig(_Model):
         def torso(h: HumanoidConfig):
             return h.position, (h.torso_depth / 2, h.shoulder_width / 2), h.yaw_deg
 
-        table = ((0.0, 0.0), self.table.half_extents, 0.0)
+        hx, hy = self.table.half_extents
+        table = ((0.0, 0.0), (hx, hy), 0.0)
         for k, h in enumerate(self.humanoids):
             below_top = h.shoulder_height - h.torso_height < self.table.height  # not a torso above a low table
             if below_top and rectangles_overlap(torso(h), table):
                 raise ValueError(f"humanoid {h.name} at {tuple(h.position)}: its torso is inside the table top")
-            hx, hy = self.table.half_extents
             gap = math.hypot(max(abs(h.position[0]) - hx, 0.0), max(abs(h.position[1]) - hy, 0.0))
             reach = h.upper_arm + h.forearm + h.shoulder_width / 2
             if math.hypot(gap, h.shoulder_height - self.table.height) >= reach:

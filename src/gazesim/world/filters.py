@@ -26,10 +26,9 @@ from gazesim.world.config import MAX_HUMANOIDS
 
 STATIC_FILTER = 2
 """Bullet's group of fixed bodies."""
-MAX_BODY_SLOTS = MAX_HUMANOIDS
-"""Humanoids a world can hold: two bits each from bit 3 (bits 0 and 1 are Bullet's)."""
 _FIRST_BIT = 3
-TORSO_BITS = sum(1 << (_FIRST_BIT + 2 * k) for k in range(MAX_BODY_SLOTS))
+"""A humanoid's two bits start here (bits 0 and 1 are Bullet's): MAX_HUMANOIDS of them fit."""
+TORSO_BITS = sum(1 << (_FIRST_BIT + 2 * k) for k in range(MAX_HUMANOIDS))
 STATIC_MASK = ~(STATIC_FILTER | TORSO_BITS)
 """Mask of every fixed body: nothing fixed, no robot torso."""
 
@@ -41,8 +40,8 @@ class BodyFilter:
     slot: int
 
     def __post_init__(self) -> None:
-        if not 0 <= self.slot < MAX_BODY_SLOTS:
-            raise ValueError(f"humanoid slot {self.slot} outside 0..{MAX_BODY_SLOTS - 1}")
+        if not 0 <= self.slot < MAX_HUMANOIDS:
+            raise ValueError(f"humanoid slot {self.slot} outside 0..{MAX_HUMANOIDS - 1}")
 
     @property
     def torso(self) -> int:
