@@ -252,6 +252,11 @@ class WorldConfig(_Model):
     ``weld_nested`` seats a cup that has come to rest inside another with a fixed constraint
     (undone when the inner cup is grasped or placed): the placing and settling stay physical,
     only the resting contact is simplified (see ``docs/architecture.md``, World).
+
+    ``sight`` is how a humanoid's eye rays meet the scene (:meth:`gazesim.world.World.perceive`):
+    ``analytic`` casts every agent's rays of a tick in one compiled pass against the world's
+    collision shapes (:mod:`gazesim.world.raycast`), ``rays`` through pybullet's
+    ``rayTestBatch``, the reference the analytic sight is held to.
     """
 
     table: TableConfig = TableConfig()
@@ -270,6 +275,7 @@ class WorldConfig(_Model):
     solver_iterations: int = Field(30, ge=5, le=500)
     floor_colour: RGB = (0.45, 0.45, 0.45)
     background_colour: RGB = (0.85, 0.88, 0.92)
+    sight: Literal["analytic", "rays"] = "analytic"
 
     @model_validator(mode="after")
     def _check(self) -> WorldConfig:

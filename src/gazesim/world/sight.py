@@ -9,12 +9,14 @@ answers ``world.perceive(agent)`` through it.
 
 from __future__ import annotations
 
+from functools import cached_property
 from typing import TYPE_CHECKING, Any, Protocol, cast
 
 import numpy as np
 import pybullet as p
 
 from gazesim.world import perception
+from gazesim.world.analytic_sight import AnalyticSight
 
 if TYPE_CHECKING:  # pragma: no cover
     from gazesim.world.humanoid import Humanoid
@@ -86,8 +88,8 @@ class Sight:
     def __init__(self, world: SightWorld) -> None:
         self.world = world
         self.colours = colour_table(world)
-        background = np.array(world.config.background_colour, dtype=float)
-        self._lut = perception.colour_lookup(self.colours, background)
+        self._background = np.array(world.config.background_colour, dtype=float)
+        self._lut = perception.colour_lookup(self.colours, self._background)
         self._sets: dict[tuple[str, bool], perception.StimulusSet] = {}
         self._contexts: dict[tuple[str, bool], perception.ContextMemory] = {}
 
@@ -141,21 +143,61 @@ class Sight:
             self._contexts[key] = perception.ContextMemory(n, perception.CONTEXT_EVERY, perception.CONTEXT_MOVE)
         return self._contexts[key]
 
-    def perceive_many(self, requests: list[tuple[str, bool]]) -> list[dict[str, Any]]:
+    @cached_property
+    def analytic(self) -> AnalyticSight:
+        """The analytic sight of this world (``sight: analytic``), built on first use."""
+        return AnalyticSight(self.world, self._sets, self.colours, self._background)
+
+    def perceive_many(self, requests: list[tuple[str, bool]], method: str | None = None) -> list[dict[str, Any]]:
         """:meth:`perceive` for several (agent name, own hands) at one instant, in order, with
-        every body's pose read once for all of them (:class:`perception.KinematicsFrame`)."""
+        every body's pose read once for all of them and, with analytic sight, every agent's
+        rays cast in one pass. ``method`` (``analytic`` or ``rays``; default: the world's
+        ``sight``) picks the sight; each keeps its own context memory, so both can watch
+        one episode side by side."""
         sets = [self.stimulus_set(name, own) for name, own in requests]
+        method = self.world.config.sight if method is None else method
+        if method not in ("analytic", "rays"):
+            raise ValueError(f"sight method {method!r}: expected 'analytic' or 'rays'")
+        if method == "analytic":
+            return self.analytic.perceive_many(requests)
         wanted: dict[int, set[int]] = {}
         for s in sets:
             for uid, _rows, links in s.links:
                 wanted.setdefault(uid, set()).update(links)
         frame = perception.KinematicsFrame(self.world.client_id, {uid: tuple(sorted(ks)) for uid, ks in wanted.items()})
-        return [self.perceive(name, own, frame) for name, own in requests]
+        return [self._perceive_rays(name, own, frame) for name, own in requests]
 
     def perceive(
         self, agent_name: str, own_hands: bool, frame: perception.KinematicsFrame | None = None
     ) -> dict[str, Any]:
         """See :meth:`gazesim.world.World.perceive`."""
+        if frame is None or self.world.config.sight == "analytic":
+            return self.perceive_many([(agent_name, own_hands)])[0]
+        return self._perceive_rays(agent_name, own_hands, frame)
+
+    @staticmethod
+    def _percept(
+        s: perception.StimulusSet,
+        positions: np.ndarray,
+        velocities: np.ndarray,
+        context: np.ndarray,
+        visible: np.ndarray,
+    ) -> dict[str, Any]:
+        return {
+            "ids": s.ids,
+            "kinds": s.kinds.copy(),
+            "positions": positions,
+            "velocities": velocities,
+            "colours": s.colours.copy(),
+            "context_colours": context,
+            "sizes": s.sizes.copy(),
+            "visible": visible,
+        }
+
+    def _perceive_rays(
+        self, agent_name: str, own_hands: bool, frame: perception.KinematicsFrame | None = None
+    ) -> dict[str, Any]:
+        """One agent's percept through pybullet's ``rayTestBatch`` (``sight: rays``)."""
         world = self.world
         h = world.humanoid(agent_name)
         s = self.stimulus_set(agent_name, own_hands)
@@ -180,16 +222,7 @@ class Sight:
         self._see_nested_structures(s, hits, seen)
         context = self._hit_colours(uids, links, where)
         context = memory.store(rows, context.reshape(-1, perception.CONTEXT_POINTS, 3), eye, positions)
-        return {
-            "ids": s.ids,
-            "kinds": s.kinds.copy(),
-            "positions": positions,
-            "velocities": velocities,
-            "colours": s.colours.copy(),
-            "context_colours": context,
-            "sizes": s.sizes.copy(),
-            "visible": fov & seen.any(axis=1),
-        }
+        return self._percept(s, positions, velocities, context, fov & seen.any(axis=1))
 
     def _see_nested_structures(self, s: perception.StimulusSet, hits: np.ndarray, seen: np.ndarray) -> None:
         """A cup with cups welded inside it is seen when a ray meets its contents: from above,

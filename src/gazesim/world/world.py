@@ -329,11 +329,13 @@ class World:
         """
         return self._sight.perceive(agent_name, include_own_hands)
 
-    def perceive_many(self, requests: Sequence[tuple[str, bool]]) -> list[dict[str, Any]]:
+    def perceive_many(self, requests: Sequence[tuple[str, bool]], sight: str | None = None) -> list[dict[str, Any]]:
         """:meth:`perceive` for several ``(agent_name, include_own_hands)`` at this instant, in
         order: the same results as one call each, with every body's pose read once for all
-        of them (what a task whose agents all look at every tick uses)."""
-        return self._sight.perceive_many(list(requests))
+        of them (what a task whose agents all look at every tick uses). ``sight``
+        (``analytic`` or ``rays``) overrides the scene's ``sight`` for this call; each keeps
+        its own context memory."""
+        return self._sight.perceive_many(list(requests), sight)
 
     def camera_image(self, agent_name: str, width: int = 64, height: int = 64) -> tuple[np.ndarray, np.ndarray]:
         """RGB (H, W, 3) uint8 and segmentation (H, W) int32 (body uids) from an agent's eye."""

@@ -1,0 +1,533 @@
+"""Rays against analytic primitives: every agent's rays of one instant in one compiled pass.
+
+The primitives are the scene's collision shapes (:mod:`gazesim.world.shapes`): oriented
+boxes, spheres, finite cylinders along their local z, and planes (local z = 0, seen from
+above). :func:`place` puts them in the world from their frames' poses; :func:`first_hits`
+returns, for each ray from its start to its end, the first primitive it meets and where
+along the ray (a fraction in [0, 1], as pybullet's ``rayTestBatch`` reports it). A ray
+starting inside a primitive does not hit it, and a ray skips the frames its looker sees
+through (its own body). Each ray is tested only against the frames whose bounding sphere it
+passes, so the cost grows with the rays and the bodies near them, not with every primitive.
+
+Both kernels are compiled by numba on first use and cached on disk.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numba
+import numpy as np
+
+BOX, SPHERE, CYLINDER, PLANE = 0, 1, 2, 3
+"""Primitive kinds."""
+
+_EPS = 1e-12
+
+
+class Placed(NamedTuple):
+    """Primitives in the world at one instant: centres (P, 3), rotations (P, 3, 3; columns
+    are the local axes), and each frame's bounding sphere, centres (F, 3) and radii (F,)."""
+
+    centres: np.ndarray
+    rotations: np.ndarray
+    frame_centres: np.ndarray
+    frame_radii: np.ndarray
+
+
+@numba.njit(cache=True, nogil=True)
+def _quat_matrix(q: np.ndarray, out: np.ndarray) -> None:  # pragma: no cover - compiled
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    out[0, 0] = 1 - 2 * (y * y + z * z)
+    out[0, 1] = 2 * (x * y - z * w)
+    out[0, 2] = 2 * (x * z + y * w)
+    out[1, 0] = 2 * (x * y + z * w)
+    out[1, 1] = 1 - 2 * (x * x + z * z)
+    out[1, 2] = 2 * (y * z - x * w)
+    out[2, 0] = 2 * (x * z - y * w)
+    out[2, 1] = 2 * (y * z + x * w)
+    out[2, 2] = 1 - 2 * (x * x + y * y)
+
+
+@numba.njit(cache=True, nogil=True)
+def _place(
+    frame_pos: np.ndarray,
+    frame_quat: np.ndarray,
+    prim_frame: np.ndarray,
+    prim_pos: np.ndarray,
+    prim_rot: np.ndarray,
+    frame_centre: np.ndarray,
+    centres: np.ndarray,
+    rotations: np.ndarray,
+    frame_centres: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    n_frames = frame_pos.shape[0]
+    frame_rot = np.empty((n_frames, 3, 3))
+    for f in range(n_frames):
+        _quat_matrix(frame_quat[f], frame_rot[f])
+        for i in range(3):
+            frame_centres[f, i] = frame_pos[f, i] + (
+                frame_rot[f, i, 0] * frame_centre[f, 0]
+                + frame_rot[f, i, 1] * frame_centre[f, 1]
+                + frame_rot[f, i, 2] * frame_centre[f, 2]
+            )
+    for k in range(prim_frame.shape[0]):
+        f = prim_frame[k]
+        for i in range(3):
+            centres[k, i] = frame_pos[f, i] + (
+                frame_rot[f, i, 0] * prim_pos[k, 0]
+                + frame_rot[f, i, 1] * prim_pos[k, 1]
+                + frame_rot[f, i, 2] * prim_pos[k, 2]
+            )
+            for j in range(3):
+                rotations[k, i, j] = (
+                    frame_rot[f, i, 0] * prim_rot[k, 0, j]
+                    + frame_rot[f, i, 1] * prim_rot[k, 1, j]
+                    + frame_rot[f, i, 2] * prim_rot[k, 2, j]
+                )
+
+
+def place(
+    frame_pos: np.ndarray,
+    frame_quat: np.ndarray,
+    prim_frame: np.ndarray,
+    prim_pos: np.ndarray,
+    prim_rot: np.ndarray,
+    frame_centre: np.ndarray,
+    frame_radius: np.ndarray,
+) -> Placed:
+    """World poses of every primitive from its frame's pose (position, quaternion x y z w)
+    and its pose in the frame."""
+    centres = np.empty((len(prim_frame), 3))
+    rotations = np.empty((len(prim_frame), 3, 3))
+    frame_centres = np.empty((len(frame_pos), 3))
+    _place(frame_pos, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, centres, rotations, frame_centres)
+    return Placed(centres, rotations, frame_centres, frame_radius)
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _sphere(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, r: float) -> float:  # pragma: no cover
+    c = ox * ox + oy * oy + oz * oz - r * r
+    if c <= 0.0:
+        return np.inf
+    b = ox * dx + oy * dy + oz * dz
+    a = dx * dx + dy * dy + dz * dz
+    disc = b * b - a * c
+    if b >= 0.0 or disc < 0.0:
+        return np.inf
+    return (-b - np.sqrt(disc)) / a
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _cylinder(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, r: float, h: float
+) -> float:  # pragma: no cover
+    """Entry fraction into a cylinder of radius ``r`` and half length ``h`` along z."""
+    best = np.inf
+    c = ox * ox + oy * oy - r * r
+    if c > 0.0:
+        a = dx * dx + dy * dy
+        b = ox * dx + oy * dy
+        disc = b * b - a * c
+        if a > _EPS and b < 0.0 and disc >= 0.0:
+            t = (-b - np.sqrt(disc)) / a
+            z = oz + t * dz
+            if -h <= z <= h:
+                best = t
+    elif -h <= oz <= h:
+        return np.inf  # starts inside
+    if oz > h and dz < 0.0:
+        t = (h - oz) / dz
+        x, y = ox + t * dx, oy + t * dy
+        if x * x + y * y <= r * r and t < best:
+            best = t
+    elif oz < -h and dz > 0.0:
+        t = (-h - oz) / dz
+        x, y = ox + t * dx, oy + t * dy
+        if x * x + y * y <= r * r and t < best:
+            best = t
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _slab(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: float, hy: float, hz: float) -> float:  # pragma: no cover
+    """Entry fraction of a ray into the box of half extents (hx, hy, hz) at the origin (inf: none)."""
+    t0, t1 = -np.inf, np.inf
+    for axis in range(3):
+        o = ox if axis == 0 else (oy if axis == 1 else oz)
+        d = dx if axis == 0 else (dy if axis == 1 else dz)
+        h = hx if axis == 0 else (hy if axis == 1 else hz)
+        if abs(d) < _EPS:
+            if o < -h or o > h:
+                return np.inf
+        else:
+            a, b = (-h - o) / d, (h - o) / d
+            if a > b:
+                a, b = b, a
+            t0 = max(t0, a)
+            t1 = min(t1, b)
+            if t0 > t1:
+                return np.inf
+    return t0 if t0 >= 0.0 else np.inf
+
+
+@numba.njit(cache=True, nogil=True)
+def _box(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, size: np.ndarray) -> float:  # pragma: no cover
+    """Entry fraction into a box of half extents ``size[:3]`` whose edges and corners are
+    rounded by its collision margin ``size[3]`` (as Bullet's rays see a box: the box shrunk by
+    the margin, grown by a sphere of it)."""
+    hx, hy, hz, m = size[0], size[1], size[2], size[3]
+    t = _slab(ox, oy, oz, dx, dy, dz, hx, hy, hz)
+    if t == np.inf or m <= 0.0:
+        return t
+    px, py, pz = ox + t * dx, oy + t * dy, oz + t * dz
+    beyond = (abs(px) > hx - m) + (abs(py) > hy - m) + (abs(pz) > hz - m)
+    if beyond <= 1:
+        return t  # met on a face
+    # near an edge or a corner: the first of the pieces whose union is the rounded box
+    ix, iy, iz = hx - m, hy - m, hz - m
+    best = min(
+        _slab(ox, oy, oz, dx, dy, dz, hx, iy, iz),
+        _slab(ox, oy, oz, dx, dy, dz, ix, hy, iz),
+        _slab(ox, oy, oz, dx, dy, dz, ix, iy, hz),
+    )
+    for sa in (-1.0, 1.0):
+        for sb in (-1.0, 1.0):
+            best = min(best, _cylinder(oy - sa * iy, oz - sb * iz, ox, dy, dz, dx, m, ix))  # along x
+            best = min(best, _cylinder(ox - sa * ix, oz - sb * iz, oy, dx, dz, dy, m, iy))  # along y
+            best = min(best, _cylinder(ox - sa * ix, oy - sb * iy, oz, dx, dy, dz, m, iz))  # along z
+            for sc in (-1.0, 1.0):
+                best = min(best, _sphere(ox - sa * ix, oy - sb * iy, oz - sc * iz, dx, dy, dz, m))
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _cast(
+    sx: float,
+    sy: float,
+    sz: float,
+    ex: float,
+    ey: float,
+    ez: float,
+    looker: int,
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    centres: np.ndarray,
+    rotations: np.ndarray,
+    frame_first: np.ndarray,
+    frame_owner: np.ndarray,
+    frame_centres: np.ndarray,
+    frame_radii: np.ndarray,
+) -> tuple[int, float]:  # pragma: no cover - compiled
+    """(first primitive met, fraction) of one ray from s to e; (-1, 1.0) for none."""
+    vx, vy, vz = ex - sx, ey - sy, ez - sz
+    vv = vx * vx + vy * vy + vz * vz
+    best, best_k = np.inf, -1
+    for f in range(frame_owner.shape[0]):
+        if frame_owner[f] >= 0 and frame_owner[f] == looker:
+            continue
+        rad = frame_radii[f]
+        if rad < np.inf:
+            wx, wy, wz = frame_centres[f, 0] - sx, frame_centres[f, 1] - sy, frame_centres[f, 2] - sz
+            proj = (wx * vx + wy * vy + wz * vz) / vv
+            along = min(max(proj, 0.0), 1.0)
+            px, py, pz = wx - along * vx, wy - along * vy, wz - along * vz
+            if px * px + py * py + pz * pz > rad * rad:
+                continue  # the ray passes the frame's bounding sphere
+            if proj - rad / np.sqrt(vv) > best:
+                continue  # the sphere lies wholly beyond the nearest hit so far
+        for k in range(frame_first[f], frame_first[f + 1]):
+            cx, cy, cz = sx - centres[k, 0], sy - centres[k, 1], sz - centres[k, 2]
+            m = rotations[k]
+            # the ray in the primitive's frame: R^T (start - centre), R^T v
+            ox = m[0, 0] * cx + m[1, 0] * cy + m[2, 0] * cz
+            oy = m[0, 1] * cx + m[1, 1] * cy + m[2, 1] * cz
+            oz = m[0, 2] * cx + m[1, 2] * cy + m[2, 2] * cz
+            dx = m[0, 0] * vx + m[1, 0] * vy + m[2, 0] * vz
+            dy = m[0, 1] * vx + m[1, 1] * vy + m[2, 1] * vz
+            dz = m[0, 2] * vx + m[1, 2] * vy + m[2, 2] * vz
+            kind = prim_kind[k]
+            if kind == BOX:
+                t = _box(ox, oy, oz, dx, dy, dz, prim_size[k])
+            elif kind == SPHERE:
+                t = _sphere(ox, oy, oz, dx, dy, dz, prim_size[k, 0])
+            elif kind == CYLINDER:
+                t = _cylinder(ox, oy, oz, dx, dy, dz, prim_size[k, 0], prim_size[k, 1])
+            else:
+                t = -oz / dz if (oz > 0.0 and dz < 0.0) else np.inf
+            if t <= 1.0 and t < best:
+                best, best_k = t, k
+    return best_k, (best if best_k >= 0 else 1.0)
+
+
+@numba.njit(cache=True, nogil=True)
+def _first_hits(
+    starts: np.ndarray,
+    ends: np.ndarray,
+    lookers: np.ndarray,
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    centres: np.ndarray,
+    rotations: np.ndarray,
+    frame_first: np.ndarray,
+    frame_owner: np.ndarray,
+    frame_centres: np.ndarray,
+    frame_radii: np.ndarray,
+    hit: np.ndarray,
+    fraction: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    for r in range(starts.shape[0]):
+        hit[r], fraction[r] = _cast(
+            starts[r, 0],
+            starts[r, 1],
+            starts[r, 2],
+            ends[r, 0],
+            ends[r, 1],
+            ends[r, 2],
+            lookers[r],
+            prim_kind,
+            prim_size,
+            centres,
+            rotations,
+            frame_first,
+            frame_owner,
+            frame_centres,
+            frame_radii,
+        )
+
+
+def first_hits(
+    starts: np.ndarray,
+    ends: np.ndarray,
+    lookers: np.ndarray,
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    placed: Placed,
+    frame_first: np.ndarray,
+    frame_owner: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The first primitive each ray meets (-1: none) and the fraction of the ray where.
+
+    ``starts`` and ``ends`` are (R, 3); ``lookers`` (R,) the slot of the humanoid casting each
+    ray (-1: none), which skips the frames of ``frame_owner`` equal to it. Primitives are
+    grouped by frame: frame f holds primitives ``frame_first[f]`` to ``frame_first[f + 1]``.
+    """
+    hit = np.empty(len(starts), dtype=np.int64)
+    fraction = np.empty(len(starts))
+    if len(starts):
+        _first_hits(
+            starts,
+            ends,
+            lookers,
+            prim_kind,
+            prim_size,
+            placed.centres,
+            placed.rotations,
+            frame_first,
+            frame_owner,
+            placed.frame_centres,
+            placed.frame_radii,
+            hit,
+            fraction,
+        )
+    return hit, fraction
+
+
+@numba.njit(cache=True, nogil=True)
+def kinematics(
+    com: np.ndarray,
+    quat: np.ndarray,
+    velocity: np.ndarray,
+    source: np.ndarray,
+    offset: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Points fixed in pose rows: ``positions[u] = com[q] + R(quat[q]) offset[u]`` and
+    ``velocities[u] = velocity[q]``, q = ``source[u]``."""
+    rot = np.empty((3, 3))
+    for u in range(source.shape[0]):
+        q = source[u]
+        ox, oy, oz = offset[u, 0], offset[u, 1], offset[u, 2]
+        if ox == 0.0 and oy == 0.0 and oz == 0.0:
+            for i in range(3):
+                positions[u, i] = com[q, i]
+        else:
+            _quat_matrix(quat[q], rot)
+            for i in range(3):
+                positions[u, i] = com[q, i] + rot[i, 0] * ox + rot[i, 1] * oy + rot[i, 2] * oz
+        for i in range(3):
+            velocities[u, i] = velocity[q, i]
+
+
+@numba.njit(cache=True, nogil=True)
+def perceive(
+    state: np.ndarray,
+    frame_rows: np.ndarray,
+    prim_frame: np.ndarray,
+    prim_pos: np.ndarray,
+    prim_rot: np.ndarray,
+    frame_centre: np.ndarray,
+    frame_radii: np.ndarray,
+    source: np.ndarray,
+    offset: np.ndarray,
+    positions: np.ndarray,
+    velocities: np.ndarray,
+    eye_rows: np.ndarray,
+    eye_offset: np.ndarray,
+    cos_half: np.ndarray,
+    lookers: np.ndarray,
+    rows: np.ndarray,
+    counts: np.ndarray,
+    radius: np.ndarray,
+    half_height: np.ndarray,
+    target_uid: np.ndarray,
+    target_link: np.ndarray,
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    prim_uid: np.ndarray,
+    prim_link: np.ndarray,
+    prim_colour: np.ndarray,
+    frame_first: np.ndarray,
+    frame_owner: np.ndarray,
+    background: np.ndarray,
+    side_uid: int,
+    side_below: float,
+    side_colour: np.ndarray,
+    memory: np.ndarray,
+    memory_eye: np.ndarray,
+    memory_at: np.ndarray,
+    memory_calls: np.ndarray,
+    banks: np.ndarray,
+    every: int,
+    move: float,
+    geometry: np.ndarray,
+    cos_ring: np.ndarray,
+    sin_ring: np.ndarray,
+    visible: np.ndarray,
+    occluders: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Every agent's percept of one instant (see :mod:`gazesim.world.analytic_sight`).
+
+    ``state`` holds the pose rows (centre of mass, quaternion, linear velocity); the
+    primitives are placed from the rows ``frame_rows`` of their frames, the stimuli's
+    ``positions`` and ``velocities`` and the eyes from theirs. Writes ``positions``,
+    ``velocities``, ``visible``, ``occluders`` and the context memory."""
+    com = np.ascontiguousarray(state[:, :3])
+    quat = np.ascontiguousarray(state[:, 3:7])
+    velocity = np.ascontiguousarray(state[:, 7:])
+    n_frames = frame_rows.shape[0]
+    centres = np.empty((prim_frame.shape[0], 3))
+    rotations = np.empty((prim_frame.shape[0], 3, 3))
+    frame_centres = np.empty((n_frames, 3))
+    frame_com = np.empty((n_frames, 3))
+    frame_quat = np.empty((n_frames, 4))
+    for f in range(n_frames):
+        frame_com[f] = com[frame_rows[f]]
+        frame_quat[f] = quat[frame_rows[f]]
+    _place(frame_com, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, centres, rotations, frame_centres)
+    kinematics(com, quat, velocity, source, offset, positions, velocities)
+    eye_pos = np.empty((eye_rows.shape[0], 3))
+    kinematics(com, quat, velocity, eye_rows, eye_offset, eye_pos, np.empty((eye_rows.shape[0], 3)))
+    n_ring = cos_ring.shape[0]
+    limit = move * move
+    up_share, side_share, ring_scale, reach_past = geometry[0], geometry[1], geometry[2], geometry[3]
+    for a in range(eye_pos.shape[0]):
+        ex, ey, ez = eye_pos[a, 0], eye_pos[a, 1], eye_pos[a, 2]
+        q = eye_rows[a]
+        x, y, z, w = quat[q, 0], quat[q, 1], quat[q, 2], quat[q, 3]
+        # the eye's forward axis: the first column of its rotation
+        fx, fy, fz = 1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)
+        bank = banks[a]
+        turn = memory_calls[bank] % max(every, 1)
+        for j in range(counts[a]):
+            u = rows[a, j]
+            px, py, pz = positions[u, 0], positions[u, 1], positions[u, 2]
+            lx, ly, lz = px - ex, py - ey, pz - ez
+            norm = np.sqrt(lx * lx + ly * ly + lz * lz)
+            inv = 1.0 / max(norm, 1e-6)
+            dx, dy, dz = lx * inv, ly * inv, lz * inv
+            flat = np.sqrt(dx * dx + dy * dy)
+            if flat > 1e-6:
+                s_x, s_y = dy / flat, -dx / flat
+            else:
+                s_x, s_y = 0.0, 1.0
+            # side = d x z (horizontal), up = side x d
+            u_x, u_y, u_z = s_y * dz, -s_x * dz, s_x * dy - s_y * dx
+            r, hh = radius[u], half_height[u]
+            in_view = (lx * fx + ly * fy + lz * fz) / max(norm, 1e-9) >= cos_half[a]
+            seen = False
+            if in_view:
+                reach = max(r, hh)
+                for m in range(3):
+                    if m == 0:
+                        ox, oy, oz = px + up_share * hh * u_x, py + up_share * hh * u_y, pz + up_share * hh * u_z
+                    else:
+                        sign = side_share * r * (1.0 if m == 1 else -1.0)
+                        ox, oy, oz = px + sign * s_x, py + sign * s_y, pz
+                    k, _ = _cast(
+                        ex,
+                        ey,
+                        ez,
+                        ox + dx * reach,
+                        oy + dy * reach,
+                        oz + dz * reach,
+                        lookers[a],
+                        prim_kind,
+                        prim_size,
+                        centres,
+                        rotations,
+                        frame_first,
+                        frame_owner,
+                        frame_centres,
+                        frame_radii,
+                    )
+                    occluders[a, j, m] = prim_uid[k] if k >= 0 else -1
+                    if k >= 0 and prim_uid[k] == target_uid[u] and prim_link[k] == target_link[u]:
+                        seen = True
+            else:
+                for m in range(3):
+                    occluders[a, j, m] = -1
+            visible[a, j] = seen
+            if every > 1:
+                mx, my, mz = px - memory_at[bank, j, 0], py - memory_at[bank, j, 1], pz - memory_at[bank, j, 2]
+                nx, ny, nz = ex - memory_eye[bank, j, 0], ey - memory_eye[bank, j, 1], ez - memory_eye[bank, j, 2]
+                due = (turn + j) % every == 0 or mx * mx + my * my + mz * mz > limit
+                due = due or nx * nx + ny * ny + nz * nz > limit
+                if not due:
+                    continue
+            ring = ring_scale * np.sqrt(r * r + hh * hh)
+            for m in range(n_ring):
+                tx = px + (cos_ring[m] * s_x + sin_ring[m] * u_x) * ring - ex
+                ty = py + (cos_ring[m] * s_y + sin_ring[m] * u_y) * ring - ey
+                tz = pz + (sin_ring[m] * u_z) * ring - ez
+                stretch = 1.0 + reach_past / np.sqrt(tx * tx + ty * ty + tz * tz)
+                k, t = _cast(
+                    ex,
+                    ey,
+                    ez,
+                    ex + tx * stretch,
+                    ey + ty * stretch,
+                    ez + tz * stretch,
+                    lookers[a],
+                    prim_kind,
+                    prim_size,
+                    centres,
+                    rotations,
+                    frame_first,
+                    frame_owner,
+                    frame_centres,
+                    frame_radii,
+                )
+                if k < 0:
+                    for i in range(3):
+                        memory[bank, j, m, i] = background[i]
+                elif prim_uid[k] == side_uid and ez + t * tz * stretch < side_below:
+                    for i in range(3):
+                        memory[bank, j, m, i] = side_colour[i]
+                else:
+                    for i in range(3):
+                        memory[bank, j, m, i] = prim_colour[k, i]
+            memory_eye[bank, j, 0], memory_eye[bank, j, 1], memory_eye[bank, j, 2] = ex, ey, ez
+            memory_at[bank, j, 0], memory_at[bank, j, 1], memory_at[bank, j, 2] = px, py, pz
+        memory_calls[bank] += 1
