@@ -9,8 +9,12 @@ each head turned to — with the motor controllers running them (IK included), a
 
 Prints JSON lines ``{"name", "value", "unit"}``: ``env_real_time_factor``,
 ``env_physics_only_real_time_factor``, ``env_ratio_to_physics``, ``env_engine_only_real_time_factor``
-(the ``step_physics`` calls of the replay alone), ``env_steps_per_second`` and a
-whole ``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables.
+(the ``step_physics`` calls of the replay alone), ``env_steps_per_second``, perception's
+cost per tick and share of the loop (``env_perception_us_per_tick``, ``env_perception_share``),
+the same loop with ``sight: rays`` as the peer of the analytic sight, and a whole
+``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables, each
+against its own physics-only replay (``env_ratio_to_physics_N_imitators``), and the cost of
+one more imitator.
 
 Usage: ``python benchmarks/bench_env.py [--repeats N] [--imitators 1 2 4 8] [--physics-hz HZ]``
 """
@@ -29,7 +33,7 @@ import numpy as np
 from gazesim.agents.motor import MotorController
 from gazesim.env import parallel_env
 from gazesim.runner import run_one
-from gazesim.scenarios import apply_overrides, load_scenario, resolve, validate_scenario
+from gazesim.scenarios import Scenario, apply_overrides, load_scenario, resolve, validate_scenario
 from gazesim.world import World
 from gazesim.world.humanoid import Humanoid
 
@@ -80,7 +84,34 @@ class Tape:
             world.humanoid(name).look_at(point, **kwargs)
 
 
-def env_loop(scenario: str = "cup-seriation", tape: Tape | None = None, **overrides) -> tuple[float, float, int]:
+class PerceptionClock:
+    """Wall seconds spent in ``World.perceive_many`` while it is in force (every agent's sight
+    of a tick is one call)."""
+
+    def __init__(self) -> None:
+        self.seconds, self.calls = 0.0, 0
+        self._saved = World.perceive_many
+
+    def __enter__(self) -> PerceptionClock:
+        clock, original = self, self._saved
+
+        def timed(world, requests, sight=None):
+            start = time.perf_counter()
+            out = original(world, requests, sight)
+            clock.seconds += time.perf_counter() - start
+            clock.calls += 1
+            return out
+
+        World.perceive_many = timed  # type: ignore[method-assign]
+        return self
+
+    def __exit__(self, *exc) -> None:
+        World.perceive_many = self._saved  # type: ignore[method-assign]
+
+
+def env_loop(
+    scenario: str | Scenario = "cup-seriation", tape: Tape | None = None, **overrides
+) -> tuple[float, float, int]:
     """Wall seconds and simulated seconds of one episode through the env, and its ticks."""
     env = parallel_env(scenario, condition="gaze", seed=0, **overrides)
     policies = env.scripted_policies()
@@ -102,11 +133,12 @@ def env_loop(scenario: str = "cup-seriation", tape: Tape | None = None, **overri
     return wall, simulated, ticks
 
 
-def physics_only(tape: Tape, ticks: int, **overrides) -> tuple[float, float, float]:
+def physics_only(tape: Tape, ticks: int, scenario: Scenario | None = None, **overrides) -> tuple[float, float, float]:
     """Wall and simulated seconds of the same episode's physics and motor control alone, and
     the wall seconds of its ``step_physics`` calls alone (the engine and its per-step hooks)."""
-    base = load_scenario("cup-seriation")
-    scenario = resolve(apply_overrides(base, overrides) if overrides else base, "gaze", 0)
+    if scenario is None:
+        base = load_scenario("cup-seriation")
+        scenario = resolve(apply_overrides(base, overrides) if overrides else base, "gaze", 0)
     world = World(scenario.world)
     hz = scenario.world.control_hz
     engine = 0.0
@@ -159,22 +191,17 @@ def crowded(n: int):
 
 
 def crowded_rates(counts: list[int]) -> None:
-    """Real-time factor per number of imitators, and the cost of one more in ms per tick."""
+    """Real-time factor per number of imitators, each against its own physics-only replay,
+    and the cost of one more imitator in ms per control tick."""
     per_tick = []
     for n in counts:
-        env = parallel_env(crowded(n))
-        policies = env.scripted_policies()
-        start = time.perf_counter()
-        observations, infos = env.reset(seed=0)
-        for name, policy in policies.items():
-            policy.reset(env.policy_rng(name))
-        while env.agents:
-            actions = {a: policies[a].act(observations[a], infos[a]) for a in env.agents}
-            observations, _, _, _, infos = env.step(actions)
-        wall = time.perf_counter() - start
-        ticks = env.tick
-        env.close()
-        emit(f"env_real_time_factor_{n}_imitators", ticks / 40 / wall, "simulated s / wall s")
+        scenario = crowded(n)
+        with Tape() as tape:
+            wall, simulated, ticks = env_loop(scenario, tape=tape)
+        p_wall, p_sim, _ = physics_only(tape, ticks, scenario)
+        emit(f"env_real_time_factor_{n}_imitators", simulated / wall, "simulated s / wall s")
+        emit(f"env_physics_only_real_time_factor_{n}_imitators", p_sim / p_wall, "simulated s / wall s")
+        emit(f"env_ratio_to_physics_{n}_imitators", (simulated / wall) / (p_sim / p_wall), "env rate / physics-only rate")
         per_tick.append(1000 * wall / ticks)
     if len(counts) > 1:
         slope = float(np.polyfit(np.asarray(counts, float), np.asarray(per_tick), 1)[0])
@@ -204,9 +231,11 @@ def main() -> None:
     args = parser.parse_args()
     overrides = {"world": {"physics_hz": args.physics_hz}} if args.physics_hz else {}
     env_rates, physics_rates, engine_rates, steps = [], [], [], []
+    perception = []
     for _ in range(args.repeats):
-        with Tape() as tape:
+        with Tape() as tape, PerceptionClock() as clock:
             wall, simulated, ticks = env_loop(tape=tape, **overrides)
+        perception.append((clock.seconds / clock.calls, clock.seconds / wall))
         env_rates.append(simulated / wall)
         steps.append(ticks / wall)
         p_wall, p_sim, engine = physics_only(tape, ticks, **overrides)
@@ -220,6 +249,12 @@ def main() -> None:
     # objects, welds), without the motor control the physics-only figure includes
     emit("env_engine_only_real_time_factor", statistics.median(engine_rates), "simulated s / wall s")
     emit("env_steps_per_second", statistics.median(steps), "control ticks/s")
+    emit("env_perception_us_per_tick", 1e6 * statistics.median(p for p, _ in perception), "us per perceive_many call")
+    emit("env_perception_share", statistics.median(s for _, s in perception), "share of the env loop's wall time")
+    with PerceptionClock() as clock:
+        wall, simulated, _ = env_loop(world={"sight": "rays"})
+    emit("env_real_time_factor_rays", simulated / wall, "simulated s / wall s (sight: rays)")
+    emit("env_perception_us_per_tick_rays", 1e6 * clock.seconds / clock.calls, "us per perceive_many call (sight: rays)")
     wall, factor = whole_run()
     emit("run_cup_seriation_gaze_seed0_wall", wall, "s")
     emit("run_cup_seriation_gaze_seed0_real_time_factor", factor, "simulated s / wall s")

@@ -21,9 +21,10 @@ def short_aec(**kwargs):
     return gazesim_env.env("cup-seriation", condition="gaze", **SHORT, **kwargs)
 
 
-def test_parallel_api():
+@pytest.mark.parametrize("sight", ["analytic", "rays"])
+def test_parallel_api(sight):
     # 200 cycles: past the demonstration (60 ticks) and the settling into the imitation
-    parallel_api_test(short_parallel(), num_cycles=200)
+    parallel_api_test(short_parallel(world={"sight": sight}), num_cycles=200)
 
 
 # api_test's advice (use one Box, not a Dict observation) comes as UserWarnings; Dict
@@ -33,8 +34,9 @@ def test_aec_api():
     api_test(short_aec(), num_cycles=40)
 
 
-def test_parallel_seed():
-    parallel_seed_test(short_parallel, num_cycles=40)
+@pytest.mark.parametrize("sight", ["analytic", "rays"])
+def test_parallel_seed(sight):
+    parallel_seed_test(lambda: short_parallel(world={"sight": sight}), num_cycles=40)
 
 
 def test_aec_seed():
@@ -107,6 +109,13 @@ def test_whole_episode_determinism_for_every_builtin(name, tiny_transport_model)
     make = lambda: gazesim_env.parallel_env(name, **short(name, tiny_transport_model))  # noqa: E731
     steps = check_whole_episode_determinism(make, seed=3, hold={"finish": 0}, max_steps=3000)
     assert 10 < steps < 3000, steps  # the episode ended (by itself or its time limit), before the cap
+
+
+def test_whole_episode_determinism_with_the_reference_sight():
+    """``sight: rays`` (pybullet's rays, the reference) is as deterministic as the default."""
+    make = lambda: gazesim_env.parallel_env("cup-seriation", world={"sight": "rays"}, **SHORT)  # noqa: E731
+    steps = check_whole_episode_determinism(make, seed=3, hold={"finish": 0}, max_steps=3000)
+    assert 10 < steps < 3000, steps
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
 """What an agent sees: the Stimuli fields, field of view, occlusion, context colours, images."""
 
 import numpy as np
+import pytest
 
 from gazesim.world import BlockConfig, CupConfig, World, WorldConfig
 
@@ -11,7 +12,8 @@ def _look(world: World, agent: str, point: np.ndarray, ticks: int = 12) -> None:
         world.step_physics()
 
 
-def test_perceive_fills_the_stimuli_fields(world: World) -> None:
+def test_perceive_fills_the_stimuli_fields(sighted_world: World) -> None:
+    world = sighted_world
     _look(world, "imitator", world.position("cup3"))
     out = world.perceive("imitator")
     n = len(out["ids"])
@@ -34,7 +36,8 @@ def test_perceive_fills_the_stimuli_fields(world: World) -> None:
     assert "imitator.hand.left" in own and "imitator" not in own
 
 
-def test_context_colours_read_the_surround(world: World) -> None:
+def test_context_colours_read_the_surround(sighted_world: World) -> None:
+    world = sighted_world
     _look(world, "imitator", world.position("cup1"))
     out = world.perceive("imitator")
     table = np.array(world.config.table.colour)
@@ -43,7 +46,8 @@ def test_context_colours_read_the_surround(world: World) -> None:
     assert not np.any(np.all(np.isclose(ring, world.colour("cup1")), axis=1)), "a ring never hits its own cup"
 
 
-def test_stimuli_outside_the_field_of_view_are_not_visible(world: World) -> None:
+def test_stimuli_outside_the_field_of_view_are_not_visible(sighted_world: World) -> None:
+    world = sighted_world
     h = world.humanoid("imitator")
     _look(world, "imitator", np.array([h.cfg.position[0], 2.0, 1.1]), ticks=30)
     out = world.perceive("imitator")
@@ -55,8 +59,10 @@ def test_stimuli_outside_the_field_of_view_are_not_visible(world: World) -> None
     assert not out["visible"][outside].any()
 
 
-def test_occluder_hides_what_is_behind_it() -> None:
+@pytest.mark.parametrize("sight", ["analytic", "rays"])
+def test_occluder_hides_what_is_behind_it(sight: str) -> None:
     cfg = WorldConfig(
+        sight=sight,
         cups=[CupConfig(id="cup1", radius=0.04, height=0.07, colour=(0, 0, 1), position=(0.0, 0.0))],
         blocks=[BlockConfig(id="screen", size=(0.02, 0.3, 0.3), position=(0.15, 0.0))],
         ball=None,
@@ -86,7 +92,8 @@ def test_camera_images(world: World) -> None:
     assert scene.shape == (60, 80, 3) and scene.dtype == np.uint8 and scene.std() > 0
 
 
-def test_the_eye_sees_past_its_own_chest_to_a_near_cup(world: World) -> None:
+def test_the_eye_sees_past_its_own_chest_to_a_near_cup(sighted_world: World) -> None:
+    world = sighted_world
     # looking steeply down at the nearest cup, the rays graze the looker's own torso: it is
     # transparent to its own eyes (before, cup1 flickered out of view on every other tick)
     seen = []
