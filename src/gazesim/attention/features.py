@@ -16,6 +16,11 @@ from scipy.special import expit
 from gazesim.attention._checks import as_float_array, check_positive, check_shape
 from gazesim.attention.stimuli import CONTEXT_POINTS, Stimuli, StimulusKind, TopDown
 
+try:  # np.einsum without its Python wrapper, which costs more than the sum for a few stimuli
+    from numpy._core.multiarray import c_einsum as _einsum
+except ImportError:  # pragma: no cover - a numpy that moved it
+    _einsum = np.einsum
+
 __all__ = [
     "FEATURES",
     "SPEED_SCALE",
@@ -35,6 +40,12 @@ SPEED_SCALE = 0.03
 
 MAX_COLOUR_DISTANCE = float(np.sqrt(3.0))
 F0, F1 = float(expit(0.0)), float(expit(1.0))
+_WIDE = 24  # stimuli from which the colour contrast sums the context point-major
+# 0-d float64 constants: for float64 arrays the same products as with Python floats, which
+# cost a weak-scalar promotion per call; arrays of another dtype keep the Python floats
+_F64 = np.dtype(np.float64)
+_SIXTH = np.array(1.0 / CONTEXT_POINTS)
+_ZERO = np.array(0.0)
 
 
 def sigmoid(x: ArrayLike) -> np.ndarray:
@@ -80,8 +91,17 @@ def colour_contrast(colours: ArrayLike, context_colours: ArrayLike, visible: Arr
 
 
 def _colour_contrast(c: np.ndarray, ctx: np.ndarray, visible: np.ndarray) -> np.ndarray:
-    diff = c - np.add.reduce(ctx, axis=1) * (1.0 / ctx.shape[1])  # eq. 2, the mean of N readings
-    distance = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+    n, points = ctx.shape[0], ctx.shape[1]
+    if n >= _WIDE and c.dtype is _F64 and ctx.dtype is _F64 and c.flags.c_contiguous and ctx.flags.c_contiguous:
+        # The same sums as np.add.reduce(ctx, axis=1), point after point, over a point-major
+        # copy: a reduction over the middle axis runs 3n inner loops of length N.
+        by_point = ctx.reshape(n, points * 3).T.copy().reshape(points, 3, n)
+        mean = np.add.reduce(by_point, axis=0).T * (1.0 / points)
+        diff = np.subtract(c, mean, out=np.empty(c.shape))  # C order, as einsum's loop expects
+    else:
+        sums = np.add.reduce(ctx, axis=1)  # eq. 2, the mean of N readings
+        diff = c - sums * (_SIXTH if sums.dtype is _F64 and points == CONTEXT_POINTS else 1.0 / points)
+    distance = np.sqrt(_einsum("ij,ij->i", diff, diff))
     return expit(distance * visible)
 
 
@@ -119,12 +139,12 @@ def motion_contrast(velocities: ArrayLike, visible: ArrayLike, *, speed_scale: f
 
 
 def _motion_contrast(v: np.ndarray, visible: np.ndarray, scale: float) -> np.ndarray:
-    speed = np.sqrt(np.einsum("ij,ij->i", v, v))
-    speed *= visible  # eq. 1: an invisible stimulus reads 0 (and its contrast is then <= 0)
+    speed = np.sqrt(_einsum("ij,ij->i", v, v))
+    speed = speed * visible  # eq. 1: an invisible stimulus reads 0 (and its contrast then <= 0)
     others = max(int(np.count_nonzero(visible)) - 1, 1)
     # s_i - (sum_j s_j - s_i) / others: the excess over the others' mean speed (eq. 2)
     contrast = speed * (1.0 + 1.0 / others) - float(np.add.reduce(speed)) / others
-    return expit(np.maximum(contrast, 0.0) * (1.0 / scale))
+    return expit(np.maximum(contrast, _ZERO if contrast.dtype is _F64 else 0.0) * (1.0 / scale))
 
 
 def skin_flag(kinds: ArrayLike, *, visible: ArrayLike | None = None) -> np.ndarray:

@@ -196,31 +196,32 @@ class ObjectIOR:
     @property
     def colours(self) -> np.ndarray:
         """(len, 3) the colour recorded for each listed stimulus, oldest first (a copy)."""
-        return self._colours.copy()
+        return np.array(self._colours, dtype=np.float64).reshape(-1, 3)
 
     @property
     def positions(self) -> np.ndarray:
         """(len, 3) the position recorded for each listed stimulus, oldest first (a copy)."""
-        return self._positions.copy()
+        return np.array(self._positions, dtype=np.float64).reshape(-1, 3)
 
     def clear(self) -> None:
         """Forget every record."""
         self._ids: list[str] = []
-        self._colours = np.zeros((0, 3))
-        self._positions = np.zeros((0, 3))
+        self._colours: list[list[float]] = []  # rows as Python floats: cheap to compare per tick
+        self._positions: list[list[float]] = []
 
     def record(self, sid: str, colour: np.ndarray, position: np.ndarray) -> None:
         """Note that ``sid`` is fixated now: refresh its record and move it to the newest end."""
         if self.capacity == 0:
             return
+        c, p = _row(colour), _row(position)
         if self._ids and self._ids[-1] == sid:  # the focus held: refresh in place
-            self._colours[-1], self._positions[-1] = colour, position
+            self._colours[-1], self._positions[-1] = c, p
             return
         keep = [i for i, s in enumerate(self._ids) if s != sid]
         keep = keep[len(keep) - self.capacity + 1 :] if len(keep) >= self.capacity else keep
         self._ids = [self._ids[i] for i in keep] + [sid]
-        self._colours = np.vstack([self._colours[keep], colour])
-        self._positions = np.vstack([self._positions[keep], position])
+        self._colours = [self._colours[i] for i in keep] + [c]
+        self._positions = [self._positions[i] for i in keep] + [p]
 
     def released(
         self,
@@ -244,14 +245,39 @@ class ObjectIOR:
             i = index.get(sid)
             if i is None or sid == skip or not visible[i]:
                 continue
-            dc = colours[i] - self._colours[k]
-            dp = positions[i] - self._positions[k]
-            if dc @ dc > tol_c or dp @ dp > tol_p:
+            if _beyond(colours[i], self._colours[k], tol_c) or _beyond(positions[i], self._positions[k], tol_p):
                 out.append(i)
                 drop.append(k)
         if drop:
-            keep = np.ones(len(self._ids), bool)
-            keep[drop] = False
-            self._ids = [s for s, kept in zip(self._ids, keep) if kept]
-            self._colours, self._positions = self._colours[keep], self._positions[keep]
+            self._ids = [s for k, s in enumerate(self._ids) if k not in drop]
+            self._colours = [r for k, r in enumerate(self._colours) if k not in drop]
+            self._positions = [r for k, r in enumerate(self._positions) if k not in drop]
         return out
+
+
+def _row(value) -> list[float]:
+    """A recorded colour or position, (3,) float64 values as Python floats."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (3,):
+        return value.tolist()
+    return np.asarray(value, dtype=np.float64).reshape(3).tolist()
+
+
+_MARGIN = 1e-9  # relative; far above the few ulps by which two summation orders can differ
+
+
+def _beyond(now: np.ndarray, recorded: list[float], tol: float) -> bool:
+    """``d @ d > tol`` for d = now - recorded, as numpy computes it.
+
+    The sum of squares in Python floats decides unless it lies within ``_MARGIN`` of ``tol``,
+    where BLAS's summation order (or a fused multiply-add) could tip the comparison; there
+    numpy's own product decides.
+    """
+    a0, a1, a2 = now.tolist()
+    d0, d1, d2 = a0 - recorded[0], a1 - recorded[1], a2 - recorded[2]
+    sq = d0 * d0 + d1 * d1 + d2 * d2
+    if sq > tol * (1.0 + _MARGIN):
+        return True
+    if sq < tol * (1.0 - _MARGIN):
+        return False
+    d = now - np.array(recorded)
+    return bool(d @ d > tol)

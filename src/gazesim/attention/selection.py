@@ -9,6 +9,8 @@ from gazesim.attention._checks import as_float_array, check_shape
 
 __all__ = ["winner_take_all"]
 
+_NEG_INF = np.array(-np.inf)  # a 0-d array: cheaper in np.where than a Python float
+
 
 def winner_take_all(
     saliency: ArrayLike,
@@ -60,11 +62,13 @@ def winner_take_all(
 
 def select(s: np.ndarray, mask: np.ndarray, current: int, rng: np.random.Generator | None) -> int:
     """:func:`winner_take_all` without the checks (the hot path of AttentionSystem)."""
-    if not mask.any():
+    if not len(s):
         return -1
-    masked = np.where(mask, s, -np.inf)
+    masked = np.where(mask, s, _NEG_INF)  # float64 even for a narrower s: the same order, the same ties
     best = int(masked.argmax())
     top = masked[best]
+    if top == -np.inf:  # nothing eligible (an eligible saliency is finite)
+        return -1
     if current >= 0 and masked[current] == top:
         return current
     if rng is not None:

@@ -43,7 +43,8 @@ from gazesim.attention.stimuli import Stimuli, StimulusKind, TopDown
 __all__ = ["AttentionSystem", "Fixation"]
 
 _KINDS = tuple(StimulusKind)
-_HAND = int(StimulusKind.HAND)
+_HAND = np.array(int(StimulusKind.HAND), np.int8)  # 0-d: cheaper to compare with than a Python int
+_F64 = np.dtype(np.float64)
 _FORGET = 1e-9  # inhibition below this is dropped from the memory of absent stimuli
 
 
@@ -116,6 +117,7 @@ class AttentionSystem:
         w = self.weights
         self._w = (w.colour, w.motion, w.skin * F0, w.skin * F1, w.gaze, w.target_colour, w.verbal, w.task)
         self._scale = c.speed_scale_m_s
+        self._w_arrays: tuple[np.ndarray | float, ...] = tuple(np.array(x) for x in self._w[:4])  # 0-d
         self._hold, self._a, self._peak = c.hold_time_s, c.rise_shape, _peak(c.rise_shape)
         self._ea = math.exp(-c.rise_shape)
         self._half, self._gain = c.inhibition_half_life_s, c.inhibition_gain
@@ -168,7 +170,8 @@ class AttentionSystem:
                 inh[released] = 0.0
         focus = self._index.get(self._focus, -1) if self._focus is not None else -1
         inh, seen, shunted_now = self._charge(focus, inh, drive, dt)
-        s = expit(drive - self._gain * seen) if self._gain else expit(drive)
+        s = (drive - (seen if self._gain == 1.0 else self._gain * seen)) if self._gain else drive
+        expit(s, out=s)
         eligible = stimuli.visible
         if shunted_now and self._gain:  # shut down: it cannot win this tick, whatever its drive
             s[focus] = 0.0
@@ -220,11 +223,16 @@ class AttentionSystem:
 
     def _drive(self, stimuli: Stimuli, top_down: TopDown | None) -> np.ndarray:
         """sum_j w_j V_j of eq. 4 for every stimulus (the inhibition comes later)."""
-        wc, wm, ws0, ws1, wg, wt, wv, wk = self._w
+        wg, wt, wv, wk = self._w[4:]
         vis = stimuli.visible
-        drive = wc * _colour_contrast(stimuli.colours, stimuli.context_colours, vis)
-        drive += wm * _motion_contrast(stimuli.velocities, vis, self._scale)
-        drive += np.where((stimuli.kinds == _HAND) & vis, ws1, ws0)
+        colour = _colour_contrast(stimuli.colours, stimuli.context_colours, vis)
+        motion = _motion_contrast(stimuli.velocities, vis, self._scale)
+        hands = (stimuli.kinds == _HAND) & vis
+        # for float64 units 0-d weights give the same products, without a Python float's promotion
+        wc, wm, ws0, ws1 = self._w_arrays if colour.dtype is _F64 and motion.dtype is _F64 else self._w[:4]
+        drive = colour * wc
+        drive += motion * wm
+        drive += np.where(hands, ws1, ws0)
         if top_down is None:
             return drive
         top_down.check(len(stimuli))
@@ -249,11 +257,11 @@ class AttentionSystem:
         if focus < 0 or self._shunted:
             return inh, inh, False
         v = 1.0 / (1.0 + math.exp(-float(drive[focus])))
-        inh = inh.copy()
         if self._elapsed + dt >= self._hold * v:
+            inh = inh.copy()
             inh[focus], self._shunted = v, True
             return inh, inh, True
-        seen = inh.copy()
+        seen = inh.copy()  # inh itself is left as it is (it may be last tick's read-only V_I)
         seen[focus] = 0.0
         return inh, seen, False
 
@@ -271,8 +279,28 @@ class AttentionSystem:
 
     def _fixation(self, stimuli: Stimuli, i: int, s: np.ndarray, inh: np.ndarray) -> Fixation:
         assert self._t is not None
+        # Fixation's own __init__, less the frozen dataclass's per-field object.__setattr__
+        fixation = object.__new__(Fixation)
         if i < 0:
-            return Fixation(-1, "none", None, 0.0, s, inh, np.full(3, np.nan), self._t)
-        return Fixation(
-            i, stimuli.ids[i], _KINDS[stimuli.kinds[i]], float(s[i]), s, inh, stimuli.positions[i].copy(), self._t
-        )
+            fixation.__dict__.update(
+                index=-1,
+                target="none",
+                kind=None,
+                saliency=0.0,
+                saliencies=s,
+                inhibition=inh,
+                point=np.full(3, np.nan),
+                t=self._t,
+            )
+        else:
+            fixation.__dict__.update(
+                index=i,
+                target=stimuli.ids[i],
+                kind=_KINDS[stimuli.kinds[i]],
+                saliency=float(s[i]),
+                saliencies=s,
+                inhibition=inh,
+                point=stimuli.positions[i].copy(),
+                t=self._t,
+            )
+        return fixation
