@@ -10,7 +10,7 @@ reseeded without teleporting the arm, and a per-tick warm start is costly.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -31,11 +31,6 @@ def rot_z(a: float) -> np.ndarray:
     """Rotation about z by ``a`` radians."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> list[float]:
-    """Cross product of two 3-vectors (numpy's ``cross`` costs ~10 us a call)."""
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 @dataclass(frozen=True)
@@ -62,19 +57,55 @@ class ArmKinematics:
     upper: np.ndarray
     rest: np.ndarray
 
+    _shoulder: tuple[float, float, float] = field(init=False, repr=False, compare=False)
+    _axis0: tuple[float, float, float] = field(init=False, repr=False, compare=False)
+    _upper_vec: np.ndarray = field(init=False, repr=False, compare=False)
+    _reach_vec: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # what forward() reuses every call: the shoulder and the first joint axis as floats,
+        # the two links as vectors
+        sx, sy, sz = (float(v) for v in self.shoulder)
+        ax, ay, az = (float(v) for v in self.base_rot[:, 1])
+        object.__setattr__(self, "_shoulder", (sx, sy, sz))
+        object.__setattr__(self, "_axis0", (ax, ay, az))
+        object.__setattr__(self, "_upper_vec", np.array([0.0, 0.0, -self.upper_arm]))
+        object.__setattr__(self, "_reach_vec", np.array([0.0, 0.0, -self.reach]))
+
+    def _chain(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Hand centre, elbow and the rotations after the first three joints."""
+        q0, q1, q2, q3 = q.tolist()
+        r1 = self.base_rot @ rot_y(q0)
+        r2 = r1 @ rot_x(q1)
+        r3 = r2 @ rot_z(q2)
+        elbow = self.shoulder + r3 @ self._upper_vec
+        hand = elbow + (r3 @ rot_y(q3)) @ self._reach_vec
+        return hand, elbow, r1, r2, r3
+
+    def _jacobian(
+        self, hand: np.ndarray, elbow: np.ndarray, r1: np.ndarray, r2: np.ndarray, r3: np.ndarray
+    ) -> np.ndarray:
+        """The 4 x 3 Jacobian rows (joint axis x (hand - joint origin)), in plain floats (a
+        numpy cross product costs ~10 us a call)."""
+        hx, hy, hz = hand.tolist()
+        sx, sy, sz = self._shoulder
+        ex, ey, ez = elbow.tolist()
+        m1, m2, m3 = r1.tolist(), r2.tolist(), r3.tolist()
+        rows = []
+        for (ax, ay, az), (ox, oy, oz) in (
+            (self._axis0, (sx, sy, sz)),
+            ((m1[0][0], m1[1][0], m1[2][0]), (sx, sy, sz)),
+            ((m2[0][2], m2[1][2], m2[2][2]), (sx, sy, sz)),
+            ((m3[0][1], m3[1][1], m3[2][1]), (ex, ey, ez)),
+        ):
+            dx, dy, dz = hx - ox, hy - oy, hz - oz
+            rows.append([ay * dz - az * dy, az * dx - ax * dz, ax * dy - ay * dx])
+        return np.array(rows)
+
     def forward(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Hand centre and the 4 x 3 Jacobian rows (d hand / d q_i) for angles ``q``."""
-        r0 = self.base_rot
-        r1 = r0 @ rot_y(q[0])
-        r2 = r1 @ rot_x(q[1])
-        r3 = r2 @ rot_z(q[2])
-        elbow = self.shoulder + r3 @ np.array([0.0, 0.0, -self.upper_arm])
-        r4 = r3 @ rot_y(q[3])
-        hand = elbow + r4 @ np.array([0.0, 0.0, -self.reach])
-        axes = (r0[:, 1], r1[:, 0], r2[:, 2], r3[:, 1])
-        origins = (self.shoulder, self.shoulder, self.shoulder, elbow)
-        jac = np.array([_cross(a, hand - o) for a, o in zip(axes, origins, strict=True)])
-        return hand, jac
+        hand, elbow, r1, r2, r3 = self._chain(np.asarray(q, dtype=float))
+        return hand, self._jacobian(hand, elbow, r1, r2, r3)
 
     def solve(
         self,
@@ -88,20 +119,37 @@ class ArmKinematics:
     ) -> tuple[np.ndarray, float]:
         """Angles that put the hand at ``target``, and the remaining distance, metres."""
         q = np.clip(np.asarray(seed, dtype=float), self.lower, self.upper)
-        lam2 = damping * damping
-        err = np.inf
+        damped = _damping(damping)
+        eye4 = _EYE4
+        tx, ty, tz = np.asarray(target, dtype=float).tolist()
+        err = math.inf
         for _ in range(iterations):
-            hand, jac_rows = self.forward(q)
-            e = target - hand
-            err = float(np.linalg.norm(e))
+            chain = self._chain(q)
+            hx, hy, hz = chain[0].tolist()
+            e = (tx - hx, ty - hy, tz - hz)
+            err = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
             if err < tol:
                 break
-            jac = jac_rows.T  # 3 x 4
-            jjt = jac @ jac.T + lam2 * np.eye(3)
+            jac = self._jacobian(*chain).T  # 3 x 4
+            jjt = jac @ jac.T + damped
             pinv = jac.T @ np.linalg.inv(jjt)
-            step = pinv @ e + rest_gain * (np.eye(4) - pinv @ jac) @ (self.rest - q)
-            scale = min(1.0, 0.5 / max(float(np.max(np.abs(step))), 1e-9))
+            step = pinv @ np.array(e) + rest_gain * (eye4 - pinv @ jac) @ (self.rest - q)
+            scale = min(1.0, 0.5 / max(max(map(abs, step.tolist())), 1e-9))
             q = np.clip(q + scale * step, self.lower, self.upper)
         else:
-            err = float(np.linalg.norm(target - self.forward(q)[0]))
+            hx, hy, hz = self._chain(q)[0].tolist()
+            e = (tx - hx, ty - hy, tz - hz)
+            err = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
         return q, err
+
+
+_EYE4 = np.eye(4)
+_DAMPED: dict[float, np.ndarray] = {}
+
+
+def _damping(damping: float) -> np.ndarray:
+    """``damping**2 * I3`` (the same array every call with that damping)."""
+    damped = _DAMPED.get(damping)
+    if damped is None:
+        damped = _DAMPED.setdefault(damping, (damping * damping) * np.eye(3))
+    return damped

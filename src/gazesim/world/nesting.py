@@ -18,7 +18,7 @@ import numpy as np
 import pybullet as p
 
 from gazesim.world.bodies import ObjectBody
-from gazesim.world.kinematics import quat_conjugate, quat_multiply, quat_to_matrix
+from gazesim.world.kinematics import quat_conjugate, quat_multiply
 
 log = logging.getLogger(__name__)
 
@@ -28,25 +28,96 @@ SETTLE_SPIN = 0.5
 MAX_TILT_COS = float(np.cos(np.radians(8.0)))
 
 
-@dataclass(frozen=True)
 class Pose:
-    """Base pose and velocity of a body: stimulus centre, rotation, linear and angular velocity."""
+    """Base pose and velocity of a body: stimulus centre, rotation, linear and angular velocity.
 
-    centre: np.ndarray
-    rot: np.ndarray
-    quat: tuple[float, float, float, float]
-    com: np.ndarray
-    linear: np.ndarray
-    angular: np.ndarray
+    Made from pybullet's tuples; each array is built the first time it is read (the weld
+    check reads most poses only for their speed and centre).
+    """
+
+    __slots__ = ("_com", "_quat", "_lin", "_ang", "_offset", "_rows", "_centre", "_rot", "_arrays")
+
+    def __init__(self, com: tuple, quat: tuple, lin: tuple, ang: tuple, offset: tuple[float, float, float]) -> None:
+        self._com, self._quat, self._lin, self._ang, self._offset = com, quat, lin, ang, offset
+        self._rows: tuple | None = None
+        self._centre: tuple | None = None
+        self._rot: np.ndarray | None = None
+        self._arrays: dict[str, np.ndarray] = {}
+
+    def _rotation_rows(self) -> tuple:
+        if self._rows is None:
+            x, y, z, w = self._quat  # quat_to_matrix's products
+            self._rows = (
+                (1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)),
+                (2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)),
+                (2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)),
+            )
+        return self._rows
+
+    def centre_xyz(self) -> tuple[float, float, float]:
+        """The centre as floats: the centre of mass plus the rotated offset."""
+        if self._centre is None:
+            ox, oy, oz = self._offset
+            cx, cy, cz = self._com
+            if ox == 0.0 and oy == 0.0:
+                # rot @ (0, 0, oz): one product per row, whatever order a matrix product sums
+                # in (the zero terms only decide the sign of a zero)
+                (a, b, c), (d, e, f), (g, h, i) = self._rotation_rows()
+                self._centre = (
+                    cx + ((a * 0.0 + b * 0.0) + c * oz),
+                    cy + ((d * 0.0 + e * 0.0) + f * oz),
+                    cz + ((g * 0.0 + h * 0.0) + i * oz),
+                )
+            else:
+                self._centre = tuple((np.array(self._com) + self.rot @ np.array(self._offset)).tolist())
+        return self._centre
+
+    @property
+    def centre(self) -> np.ndarray:
+        if "centre" not in self._arrays:
+            self._arrays["centre"] = np.array(self.centre_xyz())
+        return self._arrays["centre"]
+
+    @property
+    def rot(self) -> np.ndarray:
+        if self._rot is None:
+            self._rot = np.array(self._rotation_rows())
+        return self._rot
+
+    @property
+    def quat(self) -> tuple[float, float, float, float]:
+        return tuple(self._quat)
+
+    @property
+    def com(self) -> np.ndarray:
+        if "com" not in self._arrays:
+            self._arrays["com"] = np.array(self._com)
+        return self._arrays["com"]
+
+    @property
+    def linear(self) -> np.ndarray:
+        if "linear" not in self._arrays:
+            self._arrays["linear"] = np.array(self._lin)
+        return self._arrays["linear"]
+
+    @property
+    def angular(self) -> np.ndarray:
+        if "angular" not in self._arrays:
+            self._arrays["angular"] = np.array(self._ang)
+        return self._arrays["angular"]
+
+    def slow(self) -> bool:
+        """Slower than the settling speed and spin."""
+        lx, ly, lz = self._lin
+        ax, ay, az = self._ang
+        return lx * lx + ly * ly + lz * lz < SETTLE_SPEED**2 and ax * ax + ay * ay + az * az < SETTLE_SPIN**2
 
 
 def read_pose(client: int, body: ObjectBody) -> Pose:
     """Current pose of an object."""
     com, quat = p.getBasePositionAndOrientation(body.uid, physicsClientId=client)
     lin, ang = p.getBaseVelocity(body.uid, physicsClientId=client)
-    rot = quat_to_matrix(quat)
-    centre = np.array(com) + rot @ np.array(body.com_to_centre)
-    return Pose(centre, rot, tuple(quat), np.array(com), np.array(lin), np.array(ang))
+    return Pose(com, quat, lin, ang, body.com_to_centre)
 
 
 def contains(outer: ObjectBody, po: Pose, inner: ObjectBody, pi: Pose) -> bool:
@@ -63,13 +134,14 @@ def contains(outer: ObjectBody, po: Pose, inner: ObjectBody, pi: Pose) -> bool:
 
 def _near_axis(po: Pose, outer: ObjectBody, pi: Pose) -> bool:
     """Cheap test before :func:`contains`: horizontally within the outer cup's radius."""
-    d = pi.centre - po.centre
-    return outer.uid != -1 and d[0] * d[0] + d[1] * d[1] < outer.radius * outer.radius
+    ix, iy, _ = pi.centre_xyz()
+    ox, oy, _ = po.centre_xyz()
+    dx, dy = ix - ox, iy - oy
+    return outer.uid != -1 and dx * dx + dy * dy < outer.radius * outer.radius
 
 
 def _slow(pose: Pose) -> bool:
-    lin, ang = pose.linear, pose.angular
-    return float(lin @ lin) < SETTLE_SPEED**2 and float(ang @ ang) < SETTLE_SPIN**2
+    return pose.slow()
 
 
 @dataclass
