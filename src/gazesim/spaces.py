@@ -10,6 +10,7 @@ its action with :func:`encode_action` (or fills the mapping itself); the env che
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -209,23 +210,27 @@ def decode_action(spaces_: AgentSpaces, raw: Mapping[str, Any], *, table_half: t
     ``point`` becomes a direction for PUSH and HIT, a table point (metres) for a TRANSPORT or
     PLACE_INTO without a target object, and is dropped otherwise.
     """
-    values = {**noop_action(), **raw}
-    schema = SCHEMAS[int(values["schema"])]
-    target_index = int(values["target"])
+    get = raw.get
+    schema = SCHEMAS[int(get("schema", 0))]
+    target_index = int(get("target", 0))
     target = spaces_.objects[target_index - 1] if target_index > 0 else None
-    unit = np.asarray(values["point"], dtype=float)
     point: tuple[float, float] | None = None
     if schema in _STRIKES:
+        unit = get("point", _NO_POINT)
         point = (float(unit[0]), float(unit[1]))
     elif target is None and schema in (MotorSchema.TRANSPORT, MotorSchema.PLACE_INTO):
-        point = (float(unit[0] * table_half[0]), float(unit[1] * table_half[1]))
-    look, said = int(values["look"]), int(values["say"])
+        unit = get("point", _NO_POINT)
+        point = (float(unit[0]) * table_half[0], float(unit[1]) * table_half[1])
+    look, said = int(get("look", 0)), int(get("say", 0))
     return AgentAction(
-        command=Command(schema, target, HANDS[int(values["hand"])], point),
+        command=Command(schema, target, HANDS[int(get("hand", 1))], point),
         look=spaces_.stimuli[look - 1] if look > 0 else None,
         say=spaces_.objects[said - 1] if said > 0 else None,
-        finish=bool(int(values["finish"])),
+        finish=bool(int(get("finish", 0))),
     )
+
+
+_NO_POINT = (0.0, 0.0)  # noop_action's point
 
 
 def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
@@ -246,15 +251,58 @@ def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
             f"agent {agent!r}: an action must be a mapping of {list(space.spaces)}, got {type(raw).__name__}"
         )
     subspaces = space.spaces
+    plan = _plan(space)
     for key, value in raw.items():
+        fast = plan.get(key)
+        if fast is not None and fast(value):
+            continue  # the common cases, checked without building arrays
         sub = subspaces.get(key)
         if sub is None:
             raise ActionError(f"agent {agent!r}: unknown action key {key!r} (keys: {list(subspaces)})")
-        if type(sub) is spaces.Discrete and type(value) in _INTEGERS and sub.start <= value < sub.start + sub.n:
-            continue  # the common case, checked without building arrays
         problem = _misfit(sub, value)
         if problem:
             raise ActionError(f"agent {agent!r}: action {key!r}={_show(value)} {problem} (space {sub})")
+
+
+_PLANS: dict[int, tuple[spaces.Dict, dict[str, Any]]] = {}
+
+
+def _plan(space: spaces.Dict) -> dict[str, Any]:
+    """Per key of a Dict space, a test that accepts the values that plainly fit (an integer
+    inside a Discrete, a float array inside a small Box); anything it does not accept goes
+    to :func:`_misfit`. Made once per space (kept by the space's identity)."""
+    known = _PLANS.get(id(space))
+    if known is not None and known[0] is space:
+        return known[1]
+    plan: dict[str, Any] = {}
+    for key, sub in space.spaces.items():
+        if type(sub) is spaces.Discrete:
+            plan[key] = _discrete_test(int(sub.start), int(sub.start) + int(sub.n))
+        elif type(sub) is spaces.Box and sub.shape is not None and len(sub.shape) == 1 and sub.shape[0] <= 8:
+            plan[key] = _box_test(sub.shape, sub.low.astype(float).tolist(), sub.high.astype(float).tolist())
+    if len(_PLANS) > 256:
+        _PLANS.clear()
+    _PLANS[id(space)] = (space, plan)
+    return plan
+
+
+def _discrete_test(low: int, end: int):
+    def fits(value: Any) -> bool:
+        return type(value) in _INTEGERS and low <= value < end
+
+    return fits
+
+
+def _box_test(shape: tuple[int, ...], low: list[float], high: list[float]):
+    bounds = list(zip(low, high, strict=True))
+
+    def fits(value: Any) -> bool:
+        if type(value) is not np.ndarray or value.shape != shape or value.dtype.kind != "f":
+            return False
+        # NaN fails both comparisons; infinities fall outside finite bounds
+        return all(lo <= v <= hi and math.isfinite(v) for v, (lo, hi) in zip(value.tolist(), bounds))
+
+    return fits
 
 
 _INTEGERS = (int, np.int64, np.int32, np.int16, np.int8, np.uint8, np.uint16, np.uint32, np.uint64)

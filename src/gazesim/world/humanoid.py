@@ -47,6 +47,14 @@ _SEED_POSES = (
 )
 
 
+def _clip(x: float, lo: float, hi: float) -> float:
+    """``np.clip`` of one float, exactly (NaN stays NaN; a tie, such as -0.0 against 0.0, keeps ``x``)."""
+    if x != x:
+        return x
+    x = x if x >= lo else lo
+    return x if x <= hi else hi
+
+
 class Scene(Protocol):
     """What a robot asks of the world it lives in."""
 
@@ -140,6 +148,7 @@ class Humanoid:
         self._lower = np.array([lo for lo, _ in lims])
         self._upper = np.array([hi for _, hi in lims])
         self._neck_limits = self._limits(self.neck_joints)
+        self._neck_bounds = (tuple(self._neck_limits[0].tolist()), tuple(self._neck_limits[1].tolist()))
         self.arm_links = {
             s: [j for j in range(p.getNumJoints(self.uid, physicsClientId=c)) if j in self._arm_chain(s)] for s in SIDES
         }
@@ -239,15 +248,16 @@ class Humanoid:
         The tilt corrects for the eye sitting above the tilt axis, so the gaze ray, not the
         head's centre line, meets the point. ``max_speed`` (rad/s) bounds each neck joint.
         """
-        pt = np.asarray(point, dtype=float)
-        self.gaze_point = pt.copy()
-        angles = np.clip(self.neck_angles_for(pt), *self._neck_limits)
-        for j, q in zip(self.neck_joints, angles, strict=True):
+        pt = np.array(point, dtype=float)
+        self.gaze_point = pt
+        pan, tilt = self.neck_angles_for(pt)
+        (pan_lo, tilt_lo), (pan_hi, tilt_hi) = self._neck_bounds
+        for j, q in zip(self.neck_joints, (_clip(pan, pan_lo, pan_hi), _clip(tilt, tilt_lo, tilt_hi)), strict=True):
             p.setJointMotorControl2(
                 self.uid,
                 j,
                 p.POSITION_CONTROL,
-                targetPosition=float(q),
+                targetPosition=q,
                 force=self.cfg.joint_force,
                 positionGain=0.4,
                 velocityGain=1.0,
@@ -258,11 +268,11 @@ class Humanoid:
     def neck_angles_for(self, point: np.ndarray) -> tuple[float, float]:
         """(pan, tilt) that point the gaze ray at ``point`` (before the neck's limits)."""
         base, rot = self._torso_frame
-        v = rot @ (np.asarray(point, dtype=float) - base)
-        v[2] -= 0.05 + self.cfg.neck_length - 0.05
-        pan = math.atan2(v[1], v[0])
-        dist = max(math.hypot(math.hypot(v[0], v[1]), v[2]), 0.05)
-        tilt = math.atan2(-v[2], math.hypot(v[0], v[1])) + math.asin(min(0.02 / dist, 1.0))
+        x, y, z = (rot @ (np.asarray(point, dtype=float) - base)).tolist()
+        z -= 0.05 + self.cfg.neck_length - 0.05
+        pan = math.atan2(y, x)
+        dist = max(math.hypot(math.hypot(x, y), z), 0.05)
+        tilt = math.atan2(-z, math.hypot(x, y)) + math.asin(min(0.02 / dist, 1.0))
         return pan, tilt
 
     def _limits(self, joints: list[int]) -> tuple[np.ndarray, np.ndarray]:

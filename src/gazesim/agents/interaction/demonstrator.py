@@ -11,6 +11,7 @@ grasp site and the target before the hand, Johansson et al. 2001).
 
 from __future__ import annotations
 
+import copy
 from typing import Any
 
 import numpy as np
@@ -167,13 +168,20 @@ class DemonstratorPolicy:
     def reset(self, rng: np.random.Generator | None = None) -> None:
         self._step = -1
         self._said = False
+        self._last_step: tuple[dict[str, Any], TaskStep] | None = None
+
+    def _validated(self, data: dict[str, Any]) -> TaskStep:
+        """``info["step"]`` as a TaskStep (validated again only when it changes)."""
+        if self._last_step is None or self._last_step[0] != data:
+            self._last_step = (copy.deepcopy(data), TaskStep.model_validate(data))
+        return self._last_step[1]
 
     def act(self, obs: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]:
         step_index = int(obs["task_step"])
         if int(obs["part"]) != Part.DEMONSTRATION or step_index >= len(self.steps):
             return action(self.spaces, table_half=self.executor.table_half)
         # the episode's own order of the steps (a scenario may shuffle them), else the program's
-        step = TaskStep.model_validate(info["step"]) if info.get("step") else self.steps[step_index]
+        step = self._validated(info["step"]) if info.get("step") else self.steps[step_index]
         if step_index != self._step:
             self._step, self._said = step_index, False
             self.executor.start(plan_step(step, nearer_hand(obs, self.spaces, step.object)))
