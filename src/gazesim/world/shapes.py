@@ -24,7 +24,7 @@ from gazesim.world.kinematics import quat_to_matrix
 if TYPE_CHECKING:  # pragma: no cover
     from gazesim.world.perception import KinematicsFrame
 
-__all__ = ["BOX_MARGIN", "EDGE_ROUNDING", "HULL_MARGIN", "URDF_MARGIN", "SceneShapes", "scene_shapes"]
+__all__ = ["BOX_MARGIN", "EDGE_ROUNDING", "HULL_MARGIN", "THIN", "THIN_GROWTH", "URDF_MARGIN", "SceneShapes", "scene_shapes"]
 
 URDF_MARGIN = 0.001
 """The collision margin pybullet's URDF loader gives every shape, metres: its rays see a
@@ -33,6 +33,12 @@ sphere from a URDF that much larger than its radius and a box's edges rounded by
 BOX_MARGIN = 0.04
 """Bullet's default collision margin, metres; a box made by ``createCollisionShape`` keeps
 the smaller of it and a tenth of its smallest half extent."""
+THIN_GROWTH = 0.0003
+"""How much larger pybullet's rays see a box thinner than ``THIN`` (a cup's wall piece) in
+every direction, metres: its ray cast reports a hit where a ray skims such a box's edges
+or rim within a fraction of a millimetre. An input, fitted with ``EDGE_ROUNDING``."""
+THIN = 0.002
+"""A box with a half extent below this is thin, metres."""
 EDGE_ROUNDING = 0.25
 """The share of a box's collision margin by which pybullet's rays see its edges and corners
 rounded: an input, fitted on one episode (cup-seriation, gaze, seed 0: the table's near edge
@@ -128,7 +134,8 @@ def _primitive(
     if geom == p.GEOM_BOX:
         half = 0.5 * np.asarray(dims, dtype=float)
         margin = URDF_MARGIN if urdf else min(BOX_MARGIN, 0.1 * float(half.min()))
-        return raycast.BOX, np.append(half, EDGE_ROUNDING * margin), pos, rot
+        grown = half + (THIN_GROWTH if half.min() < THIN else 0.0)
+        return raycast.BOX, np.append(grown, EDGE_ROUNDING * margin), pos, rot
     if geom == p.GEOM_SPHERE:
         return raycast.SPHERE, np.array([dims[0] + (URDF_MARGIN if urdf else 0.0), 0.0, 0.0, 0.0]), pos, rot
     if geom == p.GEOM_CYLINDER:
