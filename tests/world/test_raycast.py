@@ -20,7 +20,7 @@ def one_primitive(kind: int, size, centre=(0.0, 0.0, 0.0), rot=np.eye(3), owner:
         frame_centres=np.array([centre], dtype=float),
         frame_radii=np.array([np.inf if kind == raycast.PLANE else 10.0]),
     )
-    size = tuple(size) + (0.0,) * (4 - len(size))
+    size = tuple(size) + (0.0,) * (4 - len(size)) + (np.inf,)  # no bounding sphere: always tested
     return placed, np.array([kind]), np.array([size], dtype=float), np.array([0, 1]), np.array([owner])
 
 
@@ -94,7 +94,7 @@ def test_the_nearest_of_several_primitives_is_the_hit_and_a_looker_sees_through_
         frame_centres=np.array([[1.0, 0, 0], [2.0, 0, 0]]),
         frame_radii=np.array([0.2, 0.2]),
     )
-    kinds, sizes = np.array([raycast.SPHERE, raycast.SPHERE]), np.array([[0.1, 0, 0, 0], [0.1, 0, 0, 0]])
+    kinds, sizes = np.array([raycast.SPHERE, raycast.SPHERE]), np.array([[0.1, 0, 0, 0, 0.1], [0.1, 0, 0, 0, 0.1]])
     first, owners = np.array([0, 1, 2]), np.array([3, -1])  # the first belongs to humanoid slot 3
     starts, ends = np.zeros((2, 3)), np.array([[3.0, 0, 0], [3.0, 0, 0]])
     hit, fraction = raycast.first_hits(starts, ends, np.array([0, 3]), kinds, sizes, placed, first, owners)

@@ -15,6 +15,7 @@ kinematics and casts every agent's rays; more agents add rays and stimuli, not c
 
 from __future__ import annotations
 
+from itertools import chain
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -45,7 +46,8 @@ _SIN_RING = np.sin(np.arange(perception.CONTEXT_POINTS) * (2.0 * np.pi / percept
 
 
 class _Plan(NamedTuple):
-    """The fixed arrays of one list of (agent, own hands) requests."""
+    """The fixed arrays of one list of (agent, own hands) requests, and the buffers its
+    kernel call writes."""
 
     banks: np.ndarray
     rows: np.ndarray
@@ -54,6 +56,10 @@ class _Plan(NamedTuple):
     eye_offset: np.ndarray
     cos_half: np.ndarray
     slots: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    visible: np.ndarray
+    occluders: np.ndarray
 
 
 class AnalyticSight:
@@ -110,7 +116,9 @@ class AnalyticSight:
                 free.append(uid)
         fixed = sorted({u for u, k in zip(sh.frame_uid.tolist(), sh.frame_link.tolist()) if k < 0 and u not in free})
         self._fixed = [
-            sum(p.getBasePositionAndOrientation(uid, physicsClientId=c), ()) + (0.0, 0.0, 0.0) for uid in fixed
+            part
+            for uid in fixed
+            for part in (*p.getBasePositionAndOrientation(uid, physicsClientId=c), (0.0, 0.0, 0.0))
         ]
         self._free = tuple(free)
         self._links = tuple((uid, tuple(sorted(ks))) for uid, ks in links.items())
@@ -188,13 +196,19 @@ class AnalyticSight:
         """This instant's pose rows: centre of mass (3), quaternion (4) and linear velocity (3)."""
         c = self.world.client_id
         rows = list(self._fixed)
+        add = rows.append
+        base, velocity, states = p.getBasePositionAndOrientation, p.getBaseVelocity, p.getLinkStates
         for uid in self._free:
-            pos, q = p.getBasePositionAndOrientation(uid, physicsClientId=c)
-            rows.append(pos + q + p.getBaseVelocity(uid, physicsClientId=c)[0])
+            pos, q = base(uid, physicsClientId=c)
+            add(pos)
+            add(q)
+            add(velocity(uid, physicsClientId=c)[0])
         for uid, links in self._links:
-            for st in p.getLinkStates(uid, links, computeLinkVelocity=1, physicsClientId=c):
-                rows.append(st[0] + st[1] + st[6])
-        return np.array(rows)
+            for st in states(uid, links, computeLinkVelocity=1, physicsClientId=c):
+                add(st[0])
+                add(st[1])
+                add(st[6])
+        return np.fromiter(chain.from_iterable(rows), float, 10 * self._n_rows).reshape(self._n_rows, 10)
 
     def _plan(self, requests: tuple[tuple[str, bool], ...]) -> _Plan:
         """The fixed arrays of one list of requests (built on first use)."""
@@ -213,6 +227,10 @@ class AnalyticSight:
                 eye_offset=np.array([self._eye_offset[name] for name, _ in requests], dtype=float).reshape(-1, 3),
                 cos_half=np.array([self._cos_half[name] for name, _ in requests], dtype=float),
                 slots=np.array([self._slot[name] for name, _ in requests], dtype=np.int64),
+                positions=np.zeros((n, 3)),
+                velocities=np.zeros((n, 3)),
+                visible=np.zeros((n_agents, n), dtype=bool),
+                occluders=np.full((n_agents, n, perception.OCCLUSION_SAMPLES), -1, dtype=np.int64),
             )
         return plan
 
@@ -220,11 +238,8 @@ class AnalyticSight:
         """The percept of each (agent name, own hands) at this instant, in order."""
         plan = self._plan(tuple(requests))
         sh = self.shapes
-        n_agents, n = len(requests), len(self.ids)
-        positions = np.empty((n, 3))
-        velocities = np.empty((n, 3))
-        visible = np.zeros((n_agents, n), dtype=bool)
-        occluders = np.full((n_agents, n, perception.OCCLUSION_SAMPLES), -1, dtype=np.int64)
+        # the kernel writes every entry these hold for the requests (the copies below are the percepts)
+        positions, velocities, visible, occluders = plan.positions, plan.velocities, plan.visible, plan.occluders
         raycast.perceive(
             self._read(),
             self._frame_rows,
@@ -276,7 +291,7 @@ class AnalyticSight:
         for a, key in enumerate(requests):
             s = self._sets[key]
             k = len(s.ids)
-            seen = visible[a, :k]
+            seen = visible[a, :k].copy()
             if welds.welds:
                 # a cup holding welded cups is seen when a ray meets its contents
                 for j, inside in welds.contents(s.ids):
@@ -293,7 +308,7 @@ class AnalyticSight:
                     "colours": s.colours.copy(),
                     "context_colours": self._memory[plan.banks[a], :k].copy(),
                     "sizes": s.sizes.copy(),
-                    "visible": seen.copy(),
+                    "visible": seen,
                 }
             )
         return out

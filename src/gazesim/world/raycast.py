@@ -238,6 +238,12 @@ def _cast(
                 continue  # the sphere lies wholly beyond the nearest hit so far
         for k in range(frame_first[f], frame_first[f + 1]):
             cx, cy, cz = sx - centres[k, 0], sy - centres[k, 1], sz - centres[k, 2]
+            reach = prim_size[k, 4]
+            if reach < np.inf:  # the ray's nearest approach to the primitive's bounding sphere
+                along = min(max(-(cx * vx + cy * vy + cz * vz) / vv, 0.0), 1.0)
+                qx, qy, qz = cx + along * vx, cy + along * vy, cz + along * vz
+                if qx * qx + qy * qy + qz * qz > reach * reach:
+                    continue
             m = rotations[k]
             # the ray in the primitive's frame: R^T (start - centre), R^T v
             ox = m[0, 0] * cx + m[1, 0] * cy + m[2, 0] * cz

@@ -55,7 +55,8 @@ class SceneShapes:
 
     Per primitive: ``prim_frame`` (its frame's row), ``prim_kind`` (a
     :mod:`gazesim.world.raycast` kind), ``prim_size`` (box: half extents and the margin
-    rounding its edges; sphere: radius; cylinder: radius and half length along its local z), ``prim_pos`` and ``prim_rot``
+    rounding its edges; sphere: radius; cylinder: radius and half length along its local z;
+    then the radius of its bounding sphere), ``prim_pos`` and ``prim_rot``
     (its pose in its frame). Per frame: ``frame_uid`` and ``frame_link`` (-1 for a base),
     ``frame_owner`` (the slot of the humanoid whose own eyes see through it, -1 for none:
     a robot sees past its torso, head and arms but not its hands), ``frame_centre`` and
@@ -148,6 +149,17 @@ def _primitive(
     raise ValueError(f"body {uid} link {link}: collision shape type {geom} has no analytic form")
 
 
+def _reach(kind: int, size: np.ndarray) -> float:
+    """Radius of a primitive's bounding sphere about its centre (infinite for a plane)."""
+    if kind == raycast.PLANE:
+        return np.inf
+    if kind == raycast.SPHERE:
+        return float(size[0])
+    if kind == raycast.CYLINDER:
+        return float(np.hypot(size[0], size[1]))
+    return float(np.linalg.norm(size[:3]))
+
+
 def _bounding_sphere(kinds: list[int], sizes: list[np.ndarray], positions: list[np.ndarray]) -> tuple[np.ndarray, float]:
     """A sphere holding every primitive of a frame (infinite when one is a plane)."""
     if raycast.PLANE in kinds:
@@ -192,7 +204,7 @@ def scene_shapes(
     return SceneShapes(
         prim_frame=np.array([q[0] for q in prims], dtype=np.int64),
         prim_kind=np.array([q[1] for q in prims], dtype=np.int64),
-        prim_size=np.array([q[2] for q in prims], dtype=float).reshape(-1, 4),
+        prim_size=np.array([np.append(q[2], _reach(q[1], q[2])) for q in prims], dtype=float).reshape(-1, 5),
         prim_pos=np.array([q[3] for q in prims], dtype=float).reshape(-1, 3),
         prim_rot=np.array([q[4] for q in prims], dtype=float).reshape(-1, 3, 3),
         frame_uid=np.array([f[0] for f in frames], dtype=np.int64),
