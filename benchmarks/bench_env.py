@@ -11,7 +11,9 @@ Prints JSON lines ``{"name", "value", "unit"}``: ``env_real_time_factor``,
 ``env_physics_only_real_time_factor``, ``env_ratio_to_physics``, ``env_engine_only_real_time_factor``
 (the ``step_physics`` calls of the replay alone), ``env_steps_per_second``, perception's
 cost per tick and share of the loop (``env_perception_us_per_tick``, ``env_perception_share``),
-the same loop with ``sight: rays`` as the peer of the analytic sight, and a whole
+a profile of one episode's tick by part (``env_tick_us_<part>``: the engine, perception,
+attention, motor control, observations, infos and the two policies), the same loop with
+``sight: rays`` as the peer of the analytic sight, and a whole
 ``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables, each
 against its own physics-only replay (``env_ratio_to_physics_N_imitators``), and the cost of
 one more imitator.
@@ -109,6 +111,55 @@ class PerceptionClock:
         World.perceive_many = self._saved  # type: ignore[method-assign]
 
 
+class TickProfile:
+    """Wall seconds per part of the loop while in force, by wrapping each part's entry point
+    (nested parts are not subtracted: perception and attention lie inside the task's attend)."""
+
+    PARTS = {
+        "engine": (World, "step_physics"),
+        "perception": (World, "perceive_many"),
+        "attention": ("gazesim.attention.system:AttentionSystem", "step"),
+        "motor": (MotorController, "update"),
+        "observations": ("gazesim.agents.interaction.task:InteractionTask", "observation"),
+        "infos": ("gazesim.agents.interaction.task:InteractionTask", "info"),
+        "imitator_policy": ("gazesim.agents.interaction.imitator:ImitatorPolicy", "act"),
+        "demonstrator_policy": ("gazesim.agents.interaction.demonstrator:DemonstratorPolicy", "act"),
+    }
+
+    def __init__(self) -> None:
+        self.seconds = dict.fromkeys(self.PARTS, 0.0)
+        self._saved: list[tuple[type, str, object]] = []
+
+    @staticmethod
+    def _owner(where) -> type:
+        if isinstance(where, str):
+            import importlib
+
+            module, name = where.split(":")
+            return getattr(importlib.import_module(module), name)
+        return where
+
+    def __enter__(self) -> TickProfile:
+        for part, (where, attr) in self.PARTS.items():
+            owner = self._owner(where)
+            original = getattr(owner, attr)
+            self._saved.append((owner, attr, original))
+
+            def timed(*args, _original=original, _part=part, **kwargs):
+                start = time.perf_counter()
+                try:
+                    return _original(*args, **kwargs)
+                finally:
+                    self.seconds[_part] += time.perf_counter() - start
+
+            setattr(owner, attr, timed)
+        return self
+
+    def __exit__(self, *exc) -> None:
+        for owner, attr, original in reversed(self._saved):
+            setattr(owner, attr, original)
+
+
 def env_loop(
     scenario: str | Scenario = "cup-seriation", tape: Tape | None = None, **overrides
 ) -> tuple[float, float, int]:
@@ -201,7 +252,9 @@ def crowded_rates(counts: list[int]) -> None:
         p_wall, p_sim, _ = physics_only(tape, ticks, scenario)
         emit(f"env_real_time_factor_{n}_imitators", simulated / wall, "simulated s / wall s")
         emit(f"env_physics_only_real_time_factor_{n}_imitators", p_sim / p_wall, "simulated s / wall s")
-        emit(f"env_ratio_to_physics_{n}_imitators", (simulated / wall) / (p_sim / p_wall), "env rate / physics-only rate")
+        emit(
+            f"env_ratio_to_physics_{n}_imitators", (simulated / wall) / (p_sim / p_wall), "env rate / physics-only rate"
+        )
         per_tick.append(1000 * wall / ticks)
     if len(counts) > 1:
         slope = float(np.polyfit(np.asarray(counts, float), np.asarray(per_tick), 1)[0])
@@ -251,10 +304,17 @@ def main() -> None:
     emit("env_steps_per_second", statistics.median(steps), "control ticks/s")
     emit("env_perception_us_per_tick", 1e6 * statistics.median(p for p, _ in perception), "us per perceive_many call")
     emit("env_perception_share", statistics.median(s for _, s in perception), "share of the env loop's wall time")
+    with TickProfile() as profile:
+        wall, _, ticks = env_loop()
+    for part, seconds in profile.seconds.items():
+        emit(f"env_tick_us_{part}", 1e6 * seconds / ticks, "us per control tick (one profiled episode)")
+    emit("env_tick_us_total", 1e6 * wall / ticks, "us per control tick (the same episode)")
     with PerceptionClock() as clock:
         wall, simulated, _ = env_loop(world={"sight": "rays"})
     emit("env_real_time_factor_rays", simulated / wall, "simulated s / wall s (sight: rays)")
-    emit("env_perception_us_per_tick_rays", 1e6 * clock.seconds / clock.calls, "us per perceive_many call (sight: rays)")
+    emit(
+        "env_perception_us_per_tick_rays", 1e6 * clock.seconds / clock.calls, "us per perceive_many call (sight: rays)"
+    )
     wall, factor = whole_run()
     emit("run_cup_seriation_gaze_seed0_wall", wall, "s")
     emit("run_cup_seriation_gaze_seed0_real_time_factor", factor, "simulated s / wall s")

@@ -82,13 +82,24 @@ def classify(world: World, agent: str, stimulus: str, positions: np.ndarray) -> 
     sh = an.shapes
     state = an._read()
     placed = raycast.place(
-        state[an._frame_rows, :3], state[an._frame_rows, 3:7], sh.prim_frame, sh.prim_pos, sh.prim_rot,
-        sh.frame_centre, sh.frame_radius,
+        state[an._frame_rows, :3],
+        state[an._frame_rows, 3:7],
+        sh.prim_frame,
+        sh.prim_pos,
+        sh.prim_rot,
+        sh.frame_centre,
+        sh.frame_radius,
     )
     slot = world.humanoid(agent).body_filter.slot
     hit, _ = raycast.first_hits(
-        np.ascontiguousarray(np.broadcast_to(eye, ends.shape)), ends, np.full(len(ends), slot), sh.prim_kind,
-        sh.prim_size, placed, an._frame_first, sh.frame_owner,
+        np.ascontiguousarray(np.broadcast_to(eye, ends.shape)),
+        ends,
+        np.full(len(ends), slot),
+        sh.prim_kind,
+        sh.prim_size,
+        placed,
+        an._frame_first,
+        sh.frame_owner,
     )
     met = set(zip(ray_uids.tolist(), ray_links.tolist()))
     met |= {(int(an._prim_uid[k]), int(an._prim_link[k])) for k in hit.tolist() if k >= 0}

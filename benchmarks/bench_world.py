@@ -6,7 +6,8 @@ the env) and turn their gaze (the demonstrator to its hand's next target, the im
 demonstrator's moving hand), as in a run. Physics at 240 Hz. Prints one JSON line per measure;
 the first is the headline:
 ``{"name": "world_realtime_factor", "value": ..., "unit": "sim s / wall s"}``; then the cost
-of one ``perceive`` call (and its rays), the physics of that run per step and as a real-time
+of a tick's perception through the analytic sight and, in runs alternating with those, through
+pybullet's rays (and their count), the physics of that run per step and as a real-time
 factor, and the resting scene's physics alone, then what one physics step of the resting scene
 costs without the humanoids, without the cups, with the robots' motors off and with 10 solver
 iterations (``world_resting_step_us_*``). No attention or policies: ``bench_env.py`` measures the
@@ -53,8 +54,9 @@ class Run:
     ok: bool = False
 
 
-def seriation_run() -> Run:
-    """One seriation with both agents perceiving and looking every tick."""
+def seriation_run(sight: str = "analytic") -> Run:
+    """One seriation with both agents perceiving (one ``perceive_many`` call a tick, as the
+    env makes it) and looking every tick, through ``sight``."""
     run = Run()
     cast = p.rayTestBatch
 
@@ -62,7 +64,7 @@ def seriation_run() -> Run:
         run.rays += len(starts)
         return cast(starts, ends, **kwargs)
 
-    world = World(WorldConfig())
+    world = World(WorldConfig(sight=sight))
     ctrl = MotorController(world, "demonstrator")
     demo, imitator = world.humanoid("demonstrator"), world.humanoid("imitator")
     p.rayTestBatch = counted
@@ -78,13 +80,12 @@ def seriation_run() -> Run:
                     demo.look_at(world.position(look))
                     imitator.look_at(world.position(f"demonstrator.hand.{hand}"))
                     t0 = time.perf_counter()
-                    world.perceive("demonstrator", include_own_hands=True)
-                    world.perceive("imitator")
+                    world.perceive_many([("demonstrator", True), ("imitator", False)])
                     t1 = time.perf_counter()
                     world.step_physics()
                     run.perceive += t1 - t0
                     run.physics += time.perf_counter() - t1
-                    run.calls += 2
+                    run.calls += 1
         run.wall = time.perf_counter() - wall
     finally:
         p.rayTestBatch = cast
@@ -147,11 +148,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
-    runs = [seriation_run() for _ in range(args.repeats)]
+    runs, references = [], []
+    for _ in range(args.repeats):  # the two sights alternately
+        runs.append(seriation_run("analytic"))
+        references.append(seriation_run("rays"))
     best = max(runs, key=lambda r: r.sim / r.wall)
+    reference = max(references, key=lambda r: r.sim / r.wall)
     emit("world_realtime_factor", best.sim / best.wall, "sim s / wall s")
-    emit("world_perceive_ms", 1000 * best.perceive / best.calls, "ms per perceive call")
-    emit("world_perceive_rays", best.rays / best.calls, "rays per perceive call")
+    emit("world_perceive_ms", 1000 * best.perceive / best.calls, "ms per tick, both agents (analytic sight)")
+    emit("world_realtime_factor_rays", reference.sim / reference.wall, "sim s / wall s (sight: rays)")
+    emit(
+        "world_perceive_ms_rays", 1000 * reference.perceive / reference.calls, "ms per tick, both agents (sight: rays)"
+    )
+    emit("world_perceive_rays", reference.rays / reference.calls, "rayTestBatch rays per tick (sight: rays)")
     emit("world_run_physics_us", 1e6 * best.physics / best.steps, "us per physics step (seriation, with bookkeeping)")
     emit("world_run_physics_realtime_factor", best.sim / best.physics, "sim s / wall s (seriation physics only)")
     emit("world_physics_realtime_factor", physics_only(), "sim s / wall s (resting scene)")

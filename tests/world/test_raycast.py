@@ -12,11 +12,11 @@ from gazesim.world import World, WorldConfig, raycast
 from gazesim.world.shapes import HULL_MARGIN, URDF_MARGIN
 
 
-def one_primitive(kind: int, size, centre=(0.0, 0.0, 0.0), rot=np.eye(3), owner: int = -1):
+def one_primitive(kind: int, size, centre=(0.0, 0.0, 0.0), rot=None, owner: int = -1):
     """A scene of one primitive in one frame (bounding sphere large enough)."""
     placed = raycast.Placed(
         centres=np.array([centre], dtype=float),
-        rotations=np.array([rot], dtype=float),
+        rotations=np.array([np.eye(3) if rot is None else rot], dtype=float),
         frame_centres=np.array([centre], dtype=float),
         frame_radii=np.array([np.inf if kind == raycast.PLANE else 10.0]),
     )
@@ -27,7 +27,14 @@ def one_primitive(kind: int, size, centre=(0.0, 0.0, 0.0), rot=np.eye(3), owner:
 def cast_one(scene, start, end, looker: int = -1):
     placed, kinds, sizes, first, owners = scene
     hit, fraction = raycast.first_hits(
-        np.array([start], dtype=float), np.array([end], dtype=float), np.array([looker]), kinds, sizes, placed, first, owners
+        np.array([start], dtype=float),
+        np.array([end], dtype=float),
+        np.array([looker]),
+        kinds,
+        sizes,
+        placed,
+        first,
+        owners,
     )
     return int(hit[0]), float(fraction[0])
 
@@ -48,10 +55,16 @@ def test_a_box_with_a_margin_has_rounded_edges_and_corners():
     assert cast_one(scene, (0, 0, 1), (0, 0, -1)) == (0, pytest.approx(0.45))  # a face: unchanged
     assert cast_one(scene, (0.095, 0.095, 1), (0.095, 0.095, -1))[0] == -1  # cuts the sharp corner only
     # at (0.09, 0.09) the corner sphere at (0.08, 0.08, 0.08) is met at z = 0.08 + sqrt(0.02**2 - 2 * 0.01**2)
-    assert cast_one(scene, (0.09, 0.09, 1), (0.09, 0.09, -1)) == (0, pytest.approx((1 - 0.08 - (0.02**2 - 2 * 0.01**2) ** 0.5) / 2))
+    assert cast_one(scene, (0.09, 0.09, 1), (0.09, 0.09, -1)) == (
+        0,
+        pytest.approx((1 - 0.08 - (0.02**2 - 2 * 0.01**2) ** 0.5) / 2),
+    )
     # parallel to an edge inside its rounding: the ray along x at (y, z) = (0.09, 0.09) enters
     # through the corner sphere at x = -0.08, the same distance in
-    assert cast_one(scene, (-1, 0.09, 0.09), (1, 0.09, 0.09)) == (0, pytest.approx((1 - 0.08 - (0.02**2 - 2 * 0.01**2) ** 0.5) / 2))
+    assert cast_one(scene, (-1, 0.09, 0.09), (1, 0.09, 0.09)) == (
+        0,
+        pytest.approx((1 - 0.08 - (0.02**2 - 2 * 0.01**2) ** 0.5) / 2),
+    )
 
 
 def test_a_rotated_box_is_met_where_its_rotation_puts_it():
@@ -119,8 +132,13 @@ def _both(world: World, starts: np.ndarray, ends: np.ndarray):
     sh = ours.shapes
     state = ours._read()
     placed = raycast.place(
-        state[ours._frame_rows, :3], state[ours._frame_rows, 3:7], sh.prim_frame, sh.prim_pos, sh.prim_rot,
-        sh.frame_centre, sh.frame_radius,
+        state[ours._frame_rows, :3],
+        state[ours._frame_rows, 3:7],
+        sh.prim_frame,
+        sh.prim_pos,
+        sh.prim_rot,
+        sh.frame_centre,
+        sh.frame_radius,
     )
     hit, fraction = raycast.first_hits(
         starts, ends, np.full(len(starts), -1), sh.prim_kind, sh.prim_size, placed, ours._frame_first, sh.frame_owner

@@ -38,6 +38,7 @@ def _link_frame_offset(client: int, uid: int, link: int) -> tuple[float, float, 
         raise ValueError(f"body {uid} link {link}: an inertial frame rotated from the link frame is not supported")
     return (-x, -y, -z)
 
+
 _GEOMETRY = np.array([0.5, 0.6, perception.CONTEXT_SCALE, perception.CONTEXT_REACH])
 """Share of the half height of the upper occlusion sample, share of the radius of the side
 samples (as :class:`perception.StimulusSet` places them), ring scale, reach past the ring."""

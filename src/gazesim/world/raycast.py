@@ -150,7 +150,9 @@ def _cylinder(
 
 
 @numba.njit(cache=True, nogil=True)
-def _slab(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: float, hy: float, hz: float) -> float:  # pragma: no cover
+def _slab(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: float, hy: float, hz: float
+) -> float:  # pragma: no cover
     """Entry fraction of a ray into the box of half extents (hx, hy, hz) at the origin (inf: none)."""
     t0, t1 = -np.inf, np.inf
     for axis in range(3):
@@ -172,7 +174,9 @@ def _slab(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: 
 
 
 @numba.njit(cache=True, nogil=True)
-def _box(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, size: np.ndarray) -> float:  # pragma: no cover
+def _box(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, size: np.ndarray
+) -> float:  # pragma: no cover
     """Entry fraction into a box of half extents ``size[:3]`` whose edges and corners are
     rounded by its collision margin ``size[3]`` (as Bullet's rays see a box: the box shrunk by
     the margin, grown by a sphere of it)."""

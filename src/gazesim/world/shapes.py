@@ -24,7 +24,16 @@ from gazesim.world.kinematics import quat_to_matrix
 if TYPE_CHECKING:  # pragma: no cover
     from gazesim.world.perception import KinematicsFrame
 
-__all__ = ["BOX_MARGIN", "EDGE_ROUNDING", "HULL_MARGIN", "THIN", "THIN_GROWTH", "URDF_MARGIN", "SceneShapes", "scene_shapes"]
+__all__ = [
+    "BOX_MARGIN",
+    "EDGE_ROUNDING",
+    "HULL_MARGIN",
+    "THIN",
+    "THIN_GROWTH",
+    "URDF_MARGIN",
+    "SceneShapes",
+    "scene_shapes",
+]
 
 URDF_MARGIN = 0.001
 """The collision margin pybullet's URDF loader gives every shape, metres: its rays see a
@@ -130,7 +139,7 @@ def _primitive(
     """(kind, size, position, rotation) of one collision shape, in its frame, as pybullet's
     rays see it (``urdf``: the body was loaded from a URDF, whose spheres carry a margin)."""
     geom, dims, pos, orn = data[2], data[3], data[5], data[6]
-    rot = quat_to_matrix(np.asarray(orn, dtype=float))
+    rot = quat_to_matrix(tuple(float(v) for v in orn))
     pos = np.asarray(pos, dtype=float)
     if geom == p.GEOM_BOX:
         half = 0.5 * np.asarray(dims, dtype=float)
@@ -160,7 +169,9 @@ def _reach(kind: int, size: np.ndarray) -> float:
     return float(np.linalg.norm(size[:3]))
 
 
-def _bounding_sphere(kinds: list[int], sizes: list[np.ndarray], positions: list[np.ndarray]) -> tuple[np.ndarray, float]:
+def _bounding_sphere(
+    kinds: list[int], sizes: list[np.ndarray], positions: list[np.ndarray]
+) -> tuple[np.ndarray, float]:
     """A sphere holding every primitive of a frame (infinite when one is a plane)."""
     if raycast.PLANE in kinds:
         return np.zeros(3), np.inf
