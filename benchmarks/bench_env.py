@@ -241,21 +241,30 @@ def crowded(n: int):
     return resolve(validate_scenario(data), "gaze", 0)
 
 
-def crowded_rates(counts: list[int]) -> None:
-    """Real-time factor per number of imitators, each against its own physics-only replay,
-    and the cost of one more imitator in ms per control tick."""
+def crowded_rates(counts: list[int], repeats: int) -> None:
+    """Real-time factor per number of imitators, each episode against its own physics-only
+    replay right after it (median of the pairs), and the cost of one more imitator in ms per
+    control tick (the slope of the median tick times)."""
     per_tick = []
     for n in counts:
         scenario = crowded(n)
-        with Tape() as tape:
-            wall, simulated, ticks = env_loop(scenario, tape=tape)
-        p_wall, p_sim, _ = physics_only(tape, ticks, scenario)
-        emit(f"env_real_time_factor_{n}_imitators", simulated / wall, "simulated s / wall s")
-        emit(f"env_physics_only_real_time_factor_{n}_imitators", p_sim / p_wall, "simulated s / wall s")
+        rates, physics, ratios, ticks_ms = [], [], [], []
+        for _ in range(repeats):
+            with Tape() as tape:
+                wall, simulated, ticks = env_loop(scenario, tape=tape)
+            p_wall, p_sim, _ = physics_only(tape, ticks, scenario)
+            rates.append(simulated / wall)
+            physics.append(p_sim / p_wall)
+            ratios.append(rates[-1] / physics[-1])
+            ticks_ms.append(1000 * wall / ticks)
+        emit(f"env_real_time_factor_{n}_imitators", statistics.median(rates), "simulated s / wall s")
+        emit(f"env_physics_only_real_time_factor_{n}_imitators", statistics.median(physics), "simulated s / wall s")
         emit(
-            f"env_ratio_to_physics_{n}_imitators", (simulated / wall) / (p_sim / p_wall), "env rate / physics-only rate"
+            f"env_ratio_to_physics_{n}_imitators",
+            statistics.median(ratios),
+            "env rate / physics-only rate (median of pairs)",
         )
-        per_tick.append(1000 * wall / ticks)
+        per_tick.append(statistics.median(ticks_ms))
     if len(counts) > 1:
         slope = float(np.polyfit(np.asarray(counts, float), np.asarray(per_tick), 1)[0])
         emit("env_cost_per_extra_imitator", slope, "ms per control tick")
@@ -283,9 +292,9 @@ def main() -> None:
     )
     args = parser.parse_args()
     overrides = {"world": {"physics_hz": args.physics_hz}} if args.physics_hz else {}
-    env_rates, physics_rates, engine_rates, steps = [], [], [], []
-    perception = []
-    for _ in range(args.repeats):
+    env_rates, physics_rates, engine_rates, steps, ratios = [], [], [], [], []
+    perception, rays_rates, rays_perception, rays_ratios = [], [], [], []
+    for _ in range(args.repeats):  # each repeat: the env, its physics-only replay, the rays peer
         with Tape() as tape, PerceptionClock() as clock:
             wall, simulated, ticks = env_loop(tape=tape, **overrides)
         perception.append((clock.seconds / clock.calls, clock.seconds / wall))
@@ -294,32 +303,38 @@ def main() -> None:
         p_wall, p_sim, engine = physics_only(tape, ticks, **overrides)
         physics_rates.append(p_sim / p_wall)
         engine_rates.append(p_sim / engine)
-    env_rate, physics_rate = statistics.median(env_rates), statistics.median(physics_rates)
-    emit("env_real_time_factor", env_rate, "simulated s / wall s")
-    emit("env_physics_only_real_time_factor", physics_rate, "simulated s / wall s")
-    emit("env_ratio_to_physics", env_rate / physics_rate, "env rate / physics-only rate")
+        ratios.append(env_rates[-1] / physics_rates[-1])
+        with PerceptionClock() as clock:
+            r_wall, r_simulated, _ = env_loop(world={"sight": "rays"} | overrides.get("world", {}))
+        rays_rates.append(r_simulated / r_wall)
+        rays_perception.append(clock.seconds / clock.calls)
+        rays_ratios.append(env_rates[-1] / rays_rates[-1])
+    emit("env_real_time_factor", statistics.median(env_rates), "simulated s / wall s")
+    emit("env_physics_only_real_time_factor", statistics.median(physics_rates), "simulated s / wall s")
+    emit("env_ratio_to_physics", statistics.median(ratios), "env rate / physics-only rate (median of pairs)")
     # the ceiling: the engine's steps alone (stepSimulation at physics_hz and its hooks: held
     # objects, welds), without the motor control the physics-only figure includes
     emit("env_engine_only_real_time_factor", statistics.median(engine_rates), "simulated s / wall s")
     emit("env_steps_per_second", statistics.median(steps), "control ticks/s")
     emit("env_perception_us_per_tick", 1e6 * statistics.median(p for p, _ in perception), "us per perceive_many call")
     emit("env_perception_share", statistics.median(s for _, s in perception), "share of the env loop's wall time")
+    emit("env_real_time_factor_rays", statistics.median(rays_rates), "simulated s / wall s (sight: rays)")
+    emit(
+        "env_perception_us_per_tick_rays",
+        1e6 * statistics.median(rays_perception),
+        "us per perceive_many call (sight: rays)",
+    )
+    emit("env_analytic_to_rays", statistics.median(rays_ratios), "env rate, analytic / rays (median of pairs)")
     with TickProfile() as profile:
-        wall, _, ticks = env_loop()
+        wall, _, ticks = env_loop(**overrides)
     for part, seconds in profile.seconds.items():
         emit(f"env_tick_us_{part}", 1e6 * seconds / ticks, "us per control tick (one profiled episode)")
     emit("env_tick_us_total", 1e6 * wall / ticks, "us per control tick (the same episode)")
-    with PerceptionClock() as clock:
-        wall, simulated, _ = env_loop(world={"sight": "rays"})
-    emit("env_real_time_factor_rays", simulated / wall, "simulated s / wall s (sight: rays)")
-    emit(
-        "env_perception_us_per_tick_rays", 1e6 * clock.seconds / clock.calls, "us per perceive_many call (sight: rays)"
-    )
     wall, factor = whole_run()
     emit("run_cup_seriation_gaze_seed0_wall", wall, "s")
     emit("run_cup_seriation_gaze_seed0_real_time_factor", factor, "simulated s / wall s")
     if args.imitators:
-        crowded_rates(args.imitators)
+        crowded_rates(args.imitators, args.repeats)
 
 
 if __name__ == "__main__":
