@@ -222,3 +222,13 @@ def test_analytic_percepts_match_the_rays_at_rest(agent):
 def test_an_unknown_sight_is_named():
     with World(WorldConfig()) as world, pytest.raises(ValueError, match="'eyes'"):
         world.perceive_many([("imitator", False)], sight="eyes")
+
+
+def test_a_scenario_names_its_sight_and_a_bad_one_is_refused():
+    from gazesim.scenarios import ScenarioError, apply_overrides, load_scenario
+
+    base = load_scenario("cup-seriation")
+    assert base.world.sight == "analytic"
+    assert apply_overrides(base, {"world": {"sight": "rays"}}).world.sight == "rays"
+    with pytest.raises(ScenarioError, match="world.sight"):
+        apply_overrides(base, {"world": {"sight": "eyes"}})

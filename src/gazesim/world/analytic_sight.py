@@ -25,7 +25,7 @@ from gazesim.world import perception, raycast
 from gazesim.world.shapes import SceneShapes, scene_shapes
 
 if TYPE_CHECKING:  # pragma: no cover
-    from gazesim.world.sight import SightWorld
+    from gazesim.world.sight_world import SightWorld
 
 __all__ = ["AnalyticSight"]
 
