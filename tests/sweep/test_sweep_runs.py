@@ -162,7 +162,9 @@ def _stamps(folder: Path) -> dict[str, tuple[int, int]]:
 @pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT], ids=["killed", "ctrl-c"])
 def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, how):
-    ref = write_sweep(tmp_path, TINY)
+    # runs long enough that the six left cannot all finish while a loaded machine keeps this
+    # process from sending the signal
+    ref = write_sweep(tmp_path, TINY.replace("timing.demonstration_s: 3", "timing.demonstration_s: 10"))
     folder = tmp_path / "out"
     proc = _start([str(ref), "--out", str(folder), "--workers", "1", "--no-report"], tmp_path)
     try:
