@@ -162,9 +162,9 @@ def _stamps(folder: Path) -> dict[str, tuple[int, int]]:
 @pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT], ids=["killed", "ctrl-c"])
 def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, how):
-    # runs long enough that the six left cannot all finish while a loaded machine keeps this
+    # 24 runs: the 22 left after the second cannot all finish while a loaded machine keeps this
     # process from sending the signal
-    ref = write_sweep(tmp_path, TINY.replace("timing.demonstration_s: 3", "timing.demonstration_s: 10"))
+    ref = write_sweep(tmp_path, TINY.replace("seeds: 2", "seeds: 6"))
     folder = tmp_path / "out"
     proc = _start([str(ref), "--out", str(folder), "--workers", "1", "--no-report"], tmp_path)
     try:
@@ -178,12 +178,12 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, 
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
     if how == signal.SIGINT:
-        assert proc.returncode == 130, err
+        assert proc.returncode == 130, (out, err)
         assert "--resume" in err and "interrupted" in err
         assert not list((folder / "runs").rglob(".*.tmp"))  # the run in flight cleaned up after itself
     finished = _stamps(folder)
     n_done = _count_complete(folder)
-    assert 2 <= n_done < 8
+    assert 2 <= n_done < 24
     refused = _start([str(ref), "--out", str(folder)], tmp_path)
     _, err = refused.communicate(timeout=120)
     assert refused.returncode == 2 and "--resume" in err
@@ -193,7 +193,7 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, 
     else:
         result = run_sweep(ref, folder, backend="local", workers=1, resume=True)
     assert result.folder == folder
-    assert result.complete and result.skipped == n_done and result.ran == 8 - n_done
+    assert result.complete and result.skipped == n_done and result.ran == 24 - n_done
     after = _stamps(folder)
     assert {k: after[k] for k in finished} == finished  # not one finished file was rewritten
     assert set(read_index(folder)["status"]) == {"ok"}
