@@ -125,6 +125,13 @@ def _count_complete(folder: Path) -> int:
     return sum(1 for p in (folder / "runs").rglob("summary.json") if ".tmp" not in str(p.relative_to(folder)))
 
 
+def _interactive() -> None:
+    """In the child before it starts: Ctrl-C's default action, as a terminal's foreground job
+    has it (a process started with SIGINT ignored keeps ignoring it, and the test process may
+    have inherited that)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(args, cwd):
     env = {
         **os.environ,
@@ -138,6 +145,7 @@ def _start(args, cwd):
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,
+        preexec_fn=_interactive,
     )
 
 
@@ -162,9 +170,7 @@ def _stamps(folder: Path) -> dict[str, tuple[int, int]]:
 @pytest.mark.slow
 @pytest.mark.parametrize("how", [signal.SIGKILL, signal.SIGINT], ids=["killed", "ctrl-c"])
 def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, how):
-    # 24 runs: the 22 left after the second cannot all finish while a loaded machine keeps this
-    # process from sending the signal
-    ref = write_sweep(tmp_path, TINY.replace("seeds: 2", "seeds: 6"))
+    ref = write_sweep(tmp_path, TINY)
     folder = tmp_path / "out"
     proc = _start([str(ref), "--out", str(folder), "--workers", "1", "--no-report"], tmp_path)
     try:
@@ -183,7 +189,7 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, 
         assert not list((folder / "runs").rglob(".*.tmp"))  # the run in flight cleaned up after itself
     finished = _stamps(folder)
     n_done = _count_complete(folder)
-    assert 2 <= n_done < 24
+    assert 2 <= n_done < 8
     refused = _start([str(ref), "--out", str(folder)], tmp_path)
     _, err = refused.communicate(timeout=120)
     assert refused.returncode == 2 and "--resume" in err
@@ -193,7 +199,7 @@ def test_an_interrupted_sweep_resumes_without_rerunning_finished_runs(tmp_path, 
     else:
         result = run_sweep(ref, folder, backend="local", workers=1, resume=True)
     assert result.folder == folder
-    assert result.complete and result.skipped == n_done and result.ran == 24 - n_done
+    assert result.complete and result.skipped == n_done and result.ran == 8 - n_done
     after = _stamps(folder)
     assert {k: after[k] for k in finished} == finished  # not one finished file was rewritten
     assert set(read_index(folder)["status"]) == {"ok"}
