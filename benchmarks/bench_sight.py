@@ -26,8 +26,9 @@ from collections import Counter
 import numpy as np
 
 from gazesim.env import parallel_env
+from gazesim.runner import simulate
 from gazesim.scenarios import load_scenario
-from gazesim.world import World, perception, raycast
+from gazesim.world import World, perception
 
 SCENARIOS = ("cup-seriation", "describe", "push-hit", "translation", "crowded-table")
 COLOUR_TOLERANCE = 0.05
@@ -78,31 +79,8 @@ def classify(world: World, agent: str, stimulus: str, positions: np.ndarray) -> 
     ends = ends[j]
     mask = world.humanoid(agent).body_filter.ray_mask
     ray_uids, ray_links, _ = perception.cast(world.client_id, eye, ends, mask, positions=False)
-    an = sight.analytic
-    sh = an.shapes
-    state = an._read()
-    placed = raycast.place(
-        state[an._frame_rows, :3],
-        state[an._frame_rows, 3:7],
-        sh.prim_frame,
-        sh.prim_pos,
-        sh.prim_rot,
-        sh.frame_centre,
-        sh.frame_radius,
-    )
-    slot = world.humanoid(agent).body_filter.slot
-    hit, _ = raycast.first_hits(
-        np.ascontiguousarray(np.broadcast_to(eye, ends.shape)),
-        ends,
-        np.full(len(ends), slot),
-        sh.prim_kind,
-        sh.prim_size,
-        placed,
-        an._frame_first,
-        sh.frame_owner,
-    )
-    met = set(zip(ray_uids.tolist(), ray_links.tolist()))
-    met |= {(int(an._prim_uid[k]), int(an._prim_link[k])) for k in hit.tolist() if k >= 0}
+    uids, links, _ = sight.analytic.cast(eye, ends, world.humanoid(agent).body_filter.slot)
+    met = set(zip(ray_uids.tolist(), ray_links.tolist())) | set(zip(uids.tolist(), links.tolist()))
     met.add(tuple(int(v) for v in s.targets[j]))
     cups = {world.object_body(o).uid for o in world.object_ids if world.object_body(o).shape == "cup"}
     hands = {(h.uid, k) for h in world.humanoids for k in h.hand_link.values()}
@@ -127,13 +105,7 @@ def run_episode(scenario: str, condition: str, seed: int, comparison: Comparison
     World.perceive_many = both  # type: ignore[method-assign]
     try:
         env = parallel_env(scenario, condition=condition, seed=seed)
-        policies = env.scripted_policies()
-        observations, infos = env.reset(seed=seed)
-        for name, policy in policies.items():
-            policy.reset(env.policy_rng(name))
-        while env.agents:
-            actions = {a: policies[a].act(observations[a], infos[a]) for a in env.agents}
-            observations, _, _, _, infos = env.step(actions)
+        simulate(env, seed)
         env.close()
     finally:
         World.perceive_many = original  # type: ignore[method-assign]

@@ -128,23 +128,9 @@ def _scene_rays(world: World, rng: np.random.Generator, n: int) -> tuple[np.ndar
 def _both(world: World, starts: np.ndarray, ends: np.ndarray):
     """(uid, link) of the first hit of every ray through pybullet and analytically (no looker)."""
     hits = p.rayTestBatch(starts.tolist(), ends.tolist(), numThreads=1, physicsClientId=world.client_id)
-    ours = world._sight.analytic
-    sh = ours.shapes
-    state = ours._read()
-    placed = raycast.place(
-        state[ours._frame_rows, :3],
-        state[ours._frame_rows, 3:7],
-        sh.prim_frame,
-        sh.prim_pos,
-        sh.prim_rot,
-        sh.frame_centre,
-        sh.frame_radius,
-    )
-    hit, fraction = raycast.first_hits(
-        starts, ends, np.full(len(starts), -1), sh.prim_kind, sh.prim_size, placed, ours._frame_first, sh.frame_owner
-    )
+    uids, links, fraction = world._sight.analytic.cast(starts, ends)
     theirs = [(h[0], h[1]) for h in hits]
-    mine = [(int(ours._prim_uid[k]), int(ours._prim_link[k])) if k >= 0 else (-1, -1) for k in hit.tolist()]
+    mine = list(zip(uids.tolist(), links.tolist()))
     return theirs, mine, np.array([h[2] for h in hits]), fraction
 
 

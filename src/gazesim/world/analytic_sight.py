@@ -235,6 +235,29 @@ class AnalyticSight:
             )
         return plan
 
+    def cast(self, starts: np.ndarray, ends: np.ndarray, looker: int = -1) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The (uid, link) each ray from ``starts`` to ``ends`` first meets at this instant
+        (-1, -1 for none), and where along it (a fraction), as ``rayTestBatch`` reports them;
+        ``looker``: the slot of the humanoid whose own body the rays pass through (-1: none)."""
+        state = self._read()
+        sh, rows = self.shapes, self._frame_rows
+        placed = raycast.place(
+            state[rows, :3], state[rows, 3:7], sh.prim_frame, sh.prim_pos, sh.prim_rot, sh.frame_centre, sh.frame_radius
+        )
+        starts = np.ascontiguousarray(np.broadcast_to(starts, np.shape(ends)), dtype=float)
+        hit, fraction = raycast.first_hits(
+            starts,
+            np.ascontiguousarray(ends, dtype=float),
+            np.full(len(starts), looker),
+            sh.prim_kind,
+            sh.prim_size,
+            placed,
+            self._frame_first,
+            sh.frame_owner,
+        )
+        met = hit >= 0
+        return np.where(met, self._prim_uid[hit], -1), np.where(met, self._prim_link[hit], -1), fraction
+
     def perceive_many(self, requests: list[tuple[str, bool]]) -> list[dict[str, Any]]:
         """The percept of each (agent name, own hands) at this instant, in order."""
         plan = self._plan(tuple(requests))

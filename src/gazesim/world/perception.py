@@ -110,26 +110,17 @@ class KinematicsFrame:
             self._bases[uid] = got
         return got
 
-    def _states(self, uid: int) -> dict[int, tuple]:
+    def link(self, uid: int) -> dict[int, tuple]:
+        """link index -> (world position, linear velocity) of a robot's wanted links."""
         got = self._links.get(uid)
         if got is None:
             wanted = self._wanted[uid]
             states = p.getLinkStates(
                 uid, wanted, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=self.client
             )
-            got = dict(zip(wanted, states, strict=True))
+            got = {k: (st[4], st[6]) for k, st in zip(wanted, states, strict=True)}
             self._links[uid] = got
         return got
-
-    def link(self, uid: int) -> dict[int, tuple]:
-        """link index -> (world position of the link frame, linear velocity) of a robot's
-        wanted links."""
-        return {k: (st[4], st[6]) for k, st in self._states(uid).items()}
-
-    def link_com(self, uid: int) -> dict[int, tuple]:
-        """link index -> (world position, quaternion) of the centre of mass of a robot's
-        wanted links (the frame its collision shapes are given in)."""
-        return {k: (st[0], st[1]) for k, st in self._states(uid).items()}
 
 
 def kinematics(client: int, s: StimulusSet, frame: KinematicsFrame | None = None) -> tuple[np.ndarray, np.ndarray]:

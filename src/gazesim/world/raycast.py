@@ -214,16 +214,12 @@ def _cast(
     ey: float,
     ez: float,
     looker: int,
-    prim_kind: np.ndarray,
-    prim_size: np.ndarray,
-    centres: np.ndarray,
-    rotations: np.ndarray,
-    frame_first: np.ndarray,
-    frame_owner: np.ndarray,
-    frame_centres: np.ndarray,
-    frame_radii: np.ndarray,
+    scene: tuple,
 ) -> tuple[int, float]:  # pragma: no cover - compiled
-    """(first primitive met, fraction) of one ray from s to e; (-1, 1.0) for none."""
+    """(first primitive met, fraction) of one ray from s to e; (-1, 1.0) for none. ``scene``:
+    (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres,
+    frame_radii), as :func:`first_hits` describes them."""
+    prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii = scene
     vx, vy, vz = ex - sx, ey - sy, ez - sz
     vv = vx * vx + vy * vy + vz * vz
     best, best_k = np.inf, -1
@@ -286,6 +282,7 @@ def _first_hits(
     hit: np.ndarray,
     fraction: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
+    scene = (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
     for r in range(starts.shape[0]):
         hit[r], fraction[r] = _cast(
             starts[r, 0],
@@ -295,14 +292,7 @@ def _first_hits(
             ends[r, 1],
             ends[r, 2],
             lookers[r],
-            prim_kind,
-            prim_size,
-            centres,
-            rotations,
-            frame_first,
-            frame_owner,
-            frame_centres,
-            frame_radii,
+            scene,
         )
 
 
@@ -439,6 +429,7 @@ def perceive(
     kinematics(com, quat, velocity, source, offset, positions, velocities)
     eye_pos = np.empty((eye_rows.shape[0], 3))
     kinematics(com, quat, velocity, eye_rows, eye_offset, eye_pos, np.empty((eye_rows.shape[0], 3)))
+    scene = (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
     n_ring = cos_ring.shape[0]
     limit = move * move
     up_share, side_share, ring_scale, reach_past = geometry[0], geometry[1], geometry[2], geometry[3]
@@ -483,14 +474,7 @@ def perceive(
                         oy + dy * reach,
                         oz + dz * reach,
                         lookers[a],
-                        prim_kind,
-                        prim_size,
-                        centres,
-                        rotations,
-                        frame_first,
-                        frame_owner,
-                        frame_centres,
-                        frame_radii,
+                        scene,
                     )
                     occluders[a, j, m] = prim_uid[k] if k >= 0 else -1
                     if k >= 0 and prim_uid[k] == target_uid[u] and prim_link[k] == target_link[u]:
@@ -520,14 +504,7 @@ def perceive(
                     ey + ty * stretch,
                     ez + tz * stretch,
                     lookers[a],
-                    prim_kind,
-                    prim_size,
-                    centres,
-                    rotations,
-                    frame_first,
-                    frame_owner,
-                    frame_centres,
-                    frame_radii,
+                    scene,
                 )
                 if k < 0:
                     for i in range(3):

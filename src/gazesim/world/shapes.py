@@ -5,24 +5,19 @@ body and link (``getCollisionShapeData``): boxes, spheres, cylinders (a cup is i
 disc and its wall boxes, so a cup seen from above shows what is inside it), the floor plane,
 and the convex meshes pybullet makes of a URDF's cylinders (a humanoid's arms), which are
 read back as the cylinders they tessellate (``getMeshData``). Each shape is a primitive in
-the frame of its body's base or link; :meth:`SceneShapes.place` puts all of them in the
-world from the poses of one instant (:class:`~gazesim.world.perception.KinematicsFrame`),
-for :func:`gazesim.world.raycast.first_hits` to cast every agent's rays against at once.
+the frame of its body's base or link; :mod:`gazesim.world.analytic_sight` places them in the
+world from the poses of each instant and casts every agent's rays against them at once.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet as p
 
 from gazesim.world import raycast
 from gazesim.world.kinematics import quat_to_matrix
-
-if TYPE_CHECKING:  # pragma: no cover
-    from gazesim.world.perception import KinematicsFrame
 
 __all__ = [
     "BOX_MARGIN",
@@ -70,7 +65,7 @@ class SceneShapes:
     ``frame_owner`` (the slot of the humanoid whose own eyes see through it, -1 for none:
     a robot sees past its torso, head and arms but not its hands), ``frame_centre`` and
     ``frame_radius`` (a bounding sphere in the frame; infinite for a plane), and
-    ``frame_fixed`` with the pose of every fixed base read at build time.
+    ``frame_fixed`` (a base of mass 0: it never moves).
     """
 
     prim_frame: np.ndarray
@@ -84,39 +79,6 @@ class SceneShapes:
     frame_centre: np.ndarray
     frame_radius: np.ndarray
     frame_fixed: np.ndarray
-    fixed_pos: np.ndarray
-    fixed_quat: np.ndarray
-
-    @property
-    def links(self) -> dict[int, tuple[int, ...]]:
-        """uid -> the link indices whose pose :meth:`place` reads."""
-        out: dict[int, list[int]] = {}
-        for uid, link in zip(self.frame_uid.tolist(), self.frame_link.tolist()):
-            if link >= 0:
-                out.setdefault(uid, []).append(link)
-        return {uid: tuple(ks) for uid, ks in out.items()}
-
-    def frame_poses(self, frame: KinematicsFrame) -> tuple[np.ndarray, np.ndarray]:
-        """World positions (F, 3) and quaternions (F, 4) of every frame's centre of mass."""
-        pos, quat = self.fixed_pos.copy(), self.fixed_quat.copy()
-        for row, (uid, link, fixed) in enumerate(
-            zip(self.frame_uid.tolist(), self.frame_link.tolist(), self.frame_fixed.tolist())
-        ):
-            if fixed:
-                continue
-            if link < 0:
-                com, q, _ = frame.base(uid)
-            else:
-                com, q = frame.link_com(uid)[link]
-            pos[row], quat[row] = com, q
-        return pos, quat
-
-    def place(self, frame: KinematicsFrame) -> raycast.Placed:
-        """Every primitive and every frame's bounding sphere in the world at ``frame``'s instant."""
-        pos, quat = self.frame_poses(frame)
-        return raycast.place(
-            pos, quat, self.prim_frame, self.prim_pos, self.prim_rot, self.frame_centre, self.frame_radius
-        )
 
 
 def _mesh_cylinder(client: int, uid: int, link: int) -> tuple[np.ndarray, np.ndarray]:
@@ -206,12 +168,6 @@ def scene_shapes(
             owner = -1 if slot < 0 or link in hands else slot
             frames.append((uid, link, owner, centre, radius, link < 0 and fixed_base))
             prims += [(row, kind, size, pos, rot) for kind, size, pos, rot in got]
-    fixed_pos = np.zeros((len(frames), 3))
-    fixed_quat = np.tile([0.0, 0.0, 0.0, 1.0], (len(frames), 1))
-    for row, (uid, _link, _owner, _c, _r, fixed) in enumerate(frames):
-        if fixed:
-            com, q = p.getBasePositionAndOrientation(uid, physicsClientId=client)
-            fixed_pos[row], fixed_quat[row] = com, q
     return SceneShapes(
         prim_frame=np.array([q[0] for q in prims], dtype=np.int64),
         prim_kind=np.array([q[1] for q in prims], dtype=np.int64),
@@ -224,6 +180,4 @@ def scene_shapes(
         frame_centre=np.array([f[3] for f in frames], dtype=float).reshape(-1, 3),
         frame_radius=np.array([f[4] for f in frames], dtype=float),
         frame_fixed=np.array([f[5] for f in frames], dtype=bool),
-        fixed_pos=fixed_pos,
-        fixed_quat=fixed_quat,
     )
