@@ -1,14 +1,18 @@
 """The attention-framework paper's (n.d.) four conditions over many seeds: the core result with its intervals.
 
-Runs ``cup-seriation`` for every condition and seed (no recording), then measures each run
+Runs ``cup-seriation`` (or ``--scenario``, e.g. ``cup-seriation-drawn``) for every condition
+and seed (no recording), then measures each run
 (:func:`gazesim.agents.interaction.claims.run_measures`) and evaluates the paper's claims
-(:func:`gazesim.agents.interaction.claims.claims`). Prints JSON lines: per condition and measure
+(:func:`gazesim.agents.interaction.claims.claims`; for ``cup-seriation``, whose four
+conditions they are about). For a scenario that draws its demonstrated programs it also prints
+the baselines' chance levels (:func:`gazesim.agents.interaction.chance.chance_levels`) as
+``chance.<baseline>.<measure>``. Prints JSON lines: per condition and measure
 ``{"name": "<condition>.<measure>", "value": mean, "lo": .., "hi": .., "n": .., "unit": ..}``,
 then one line per claim (``"name": "claim.<k>"``, ``"value"``: 1 holds, 0 does not), and the
 claims as a Markdown table on stderr.
 
-Usage: ``python benchmarks/bench_conditions.py [--seeds 50] [--workers 2] [--out DIR]
-[--physics-hz HZ] [--solver-iterations N]``
+Usage: ``python benchmarks/bench_conditions.py [--scenario NAME] [--seeds 50] [--workers 2]
+[--out DIR] [--physics-hz HZ] [--solver-iterations N]``
 (about 4 s a run on one core; 200 runs).
 """
 
@@ -21,6 +25,7 @@ import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from gazesim.agents.interaction.chance import chance_levels
 from gazesim.agents.interaction.claims import claims, run_measures
 from gazesim.analysis import bootstrap_ci, load_runs
 from gazesim.runner import run_one
@@ -41,9 +46,9 @@ MEASURES = {
 }
 
 
-def _one(job: tuple[str, int, str, dict]) -> str:
-    condition, seed, out, world = job
-    base = load_scenario("cup-seriation")
+def _one(job: tuple[str, str, int, str, dict]) -> str:
+    scenario, condition, seed, out, world = job
+    base = load_scenario(scenario)
     if world:  # a physics trial: the same scenario with other engine settings
         base = apply_overrides(base, {"world": world})
     result = run_one(resolve(base, condition, seed), Path(out), record=False)
@@ -52,14 +57,17 @@ def _one(job: tuple[str, int, str, dict]) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--scenario", default="cup-seriation", help="a built-in seriation scenario")
     parser.add_argument("--seeds", type=int, default=50)
     parser.add_argument("--first-seed", type=int, default=0)
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--conditions", nargs="*", default=list(CONDITIONS))
+    parser.add_argument("--conditions", nargs="*", default=None, help="default: the scenario's own")
     parser.add_argument("--out", type=Path, default=None, help="keep the run folders here")
     parser.add_argument("--physics-hz", type=int, default=None, help="another physics rate (a trial)")
     parser.add_argument("--solver-iterations", type=int, default=None, help="other solver iterations (a trial)")
     args = parser.parse_args()
+    scenario = load_scenario(args.scenario)
+    conditions = args.conditions or scenario.condition_names()
     world = {
         k: v
         for k, v in (("physics_hz", args.physics_hz), ("solver_iterations", args.solver_iterations))
@@ -68,14 +76,14 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
         jobs = [
-            (c, s, str(out), world)
-            for c in args.conditions
+            (args.scenario, c, s, str(out), world)
+            for c in conditions
             for s in range(args.first_seed, args.first_seed + args.seeds)
         ]
         with ProcessPoolExecutor(args.workers) as pool:
             for line in pool.map(_one, jobs):
                 print(line, file=sys.stderr, flush=True)
-        runs = load_runs([out / "cup-seriation"])
+        runs = load_runs([out / args.scenario])
         summaries = {r: run.summary for r, run in runs.runs.items()}
         measures = run_measures(runs.timeline, summaries)
     for condition, group in measures.groupby("condition"):
@@ -93,6 +101,14 @@ def main() -> None:
                     }
                 )
             )
+    if getattr(scenario.task, "draw_program", False):
+        n_steps = len(scenario.task.steps)
+        for baseline, levels in chance_levels(n_steps).items():
+            for measure, value in levels.items():
+                unit = MEASURES[measure]
+                print(json.dumps({"name": f"chance.{baseline}.{measure}", "value": round(value, 4), "unit": unit}))
+    if args.scenario != "cup-seriation":  # the claims are about its four conditions
+        return
     found = claims(measures, rng=0)
     for k, claim in enumerate(found, 1):
         print(

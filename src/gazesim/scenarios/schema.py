@@ -117,6 +117,12 @@ class AgentSpec(_Strict):
         description="scripted demonstrator: how long before its hand is due at a movement's goal "
         "its gaze cue moves there (Land et al. 1999: about 0.5 s)",
     )
+    baseline: Literal["none", "size-prior", "random"] = Field(
+        default="none",
+        description="an imitator of a seriation that never uses what it watched: 'size-prior' nests "
+        "the cups it sees by size in the canonical order (1→2, 2→3, …), 'random' in a sub-assembly "
+        "order drawn at random; 'none' reproduces what it recovered",
+    )
     policy: Literal["scripted"] = "scripted"
 
 

@@ -17,15 +17,23 @@ section 2.3):
 A goal starts only once the imitator's own attention has selected its acting object (it cues
 it top-down); a goal whose object its attention does not single out within
 ``attend_timeout_s`` is dropped, as in the ``low-gain`` condition.
+
+A ``baseline`` imitator watches with the same eyes but never uses what it saw: ``size-prior``
+nests the cups it sees by their perceived size in the canonical order (smallest into the next
+larger first, 1→2, 2→3, …), ``random`` in a sub-assembly order drawn from its own stream
+(:func:`~gazesim.agents.interaction.program.subassembly_orders`). Against a demonstration drawn
+from those orders they recover it at chance, and they report their own program as the one
+"recovered", so that the same measures read them.
 """
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from gazesim.agents.interaction.demonstrator import PlanExecutor, action, nearer_hand, plan_step
+from gazesim.agents.interaction.program import subassembly_orders
 from gazesim.agents.interaction.watching import Segment, Watcher, object_features
 from gazesim.scenarios.schema import Stage, TaskStep
 from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, StimulusKind
@@ -53,6 +61,9 @@ class ImitatorPolicy:
         False for an imitator that only watches (every imitator but the first).
     control_period
         Seconds per control tick.
+    baseline
+        ``"none"``: reproduce what was recovered; ``"size-prior"`` or ``"random"``: never use
+        it (see the module docstring).
     """
 
     def __init__(
@@ -70,8 +81,10 @@ class ImitatorPolicy:
         attend_timeout_s: float = 3.0,
         min_link_s: float = 0.2,
         lead_s: float = 0.5,
+        baseline: Literal["none", "size-prior", "random"] = "none",
     ) -> None:
         self.name, self.demonstrator, self.spaces = name, demonstrator, spaces
+        self.baseline = baseline
         self.stage, self.vigilance, self.period = stage, vigilance, control_period
         self.reproduce, self.scan_s, self.min_link_s = reproduce, scan_s, min_link_s
         self.attend_timeout_s = attend_timeout_s
@@ -80,6 +93,7 @@ class ImitatorPolicy:
         self.reset()
 
     def reset(self, rng: np.random.Generator | None = None) -> None:
+        self.rng = rng
         self.watcher: Watcher | None = None
         self.t = 0.0
         self.imitation_t: float | None = None
@@ -90,6 +104,7 @@ class ImitatorPolicy:
         self.idle_since: float | None = None
         self.waiting_since: float | None = None
         self.unattended: list[Goal] = []
+        self.guessed: list[tuple[str, str]] = []
         self.scanned: set[int] = set()
         self._last_watched: tuple[float, dict[str, Any]] | None = None
 
@@ -117,7 +132,7 @@ class ImitatorPolicy:
         if self.imitation_t is None:
             self.imitation_t = self.t
             assert self.watcher is not None
-            self.recovered = self.watcher.recovered(self.min_link_s)
+            self.recovered = self.watcher.recovered(self.min_link_s) if self.baseline == "none" else []
         if self.t - self.imitation_t < self.scan_s:
             self.scanned |= {i for i in range(len(self.spaces.stimuli)) if obs["visible"][i]}
             return action(self.spaces, table_half=self.table_half)
@@ -169,6 +184,8 @@ class ImitatorPolicy:
         return [i for i in self._objects(obs) if self.spaces.stimuli[i].startswith("cup")]
 
     def _plan_goals(self, obs: dict[str, Any]) -> list[Goal]:
+        if self.baseline != "none":
+            return self.baseline_goals(obs)
         if any(seg.target is None for seg in self.recovered) or self.stage is Stage.SUBASSEMBLY:
             return self._goals_from_memory(obs)
         if self.stage is Stage.POT:
@@ -199,6 +216,22 @@ class ImitatorPolicy:
             if acting and target and acting != target:
                 goals.append((acting, target, None))
         return goals
+
+    def baseline_goals(self, obs: dict[str, Any]) -> list[Goal]:
+        """The cups seen, by perceived size, nested each into the next larger in the
+        baseline's own order (see the module docstring)."""
+        cups = sorted(self._cups(obs), key=lambda i: float(obs["sizes"][i]))
+        chain = [(self.spaces.stimuli[i], self.spaces.stimuli[j]) for i, j in zip(cups, cups[1:])]
+        if not chain:
+            return []
+        order: tuple[int, ...] = tuple(range(len(chain)))
+        if self.baseline == "random":
+            if self.rng is None:
+                raise ValueError("the random baseline needs its policy stream: call reset(rng) first")
+            orders = subassembly_orders(len(chain))
+            order = orders[int(self.rng.integers(len(orders)))]
+        self.guessed = [chain[k] for k in order]
+        return [(acting, target, None) for acting, target in self.guessed]
 
     def _pot_goals(self, obs: dict[str, Any]) -> list[Goal]:
         """Contiguity: the largest cup is the pot; the others go in nearest-first."""
@@ -233,8 +266,14 @@ class ImitatorPolicy:
     def report(self) -> dict[str, Any]:
         """What the imitator recovered and did, for ``summary.json``."""
         segments = self.watcher.segments if self.watcher else []
+        recovered = (
+            [list(x) for x in self.guessed]
+            if self.baseline != "none"
+            else [[s.acting, s.target] for s in self.recovered]
+        )
         return {
             "stage": self.stage.value,
+            "baseline": self.baseline,
             "segments": [
                 {
                     "acting": s.acting,
@@ -247,7 +286,8 @@ class ImitatorPolicy:
                 }
                 for s in segments
             ],
-            "recovered_sequence": [[s.acting, s.target] for s in self.recovered],
+            # a baseline's own program, in the place of what a watching imitator recovered
+            "recovered_sequence": recovered,
             "categories": len(self.watcher.memory) if self.watcher else 0,
             "unattended_goals": [[a, t] if p is None else [a, t, list(p)] for a, t, p in self.unattended],
             "executed_goals": [[a, t] if p is None else [a, t, list(p)] for a, t, p in self.completed],

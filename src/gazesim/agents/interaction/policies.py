@@ -40,5 +40,6 @@ def interaction_policies(scenario: Scenario, spaces: Mapping[str, AgentSpaces]) 
                 control_period=scenario.control_period,
                 table_half=table_half,
                 reproduce=name == scenario.imitators[0],
+                baseline=spec.baseline,
             )
     return policies

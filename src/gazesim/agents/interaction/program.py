@@ -8,7 +8,9 @@ and acts it out with motor schemas.
 
 from __future__ import annotations
 
+import itertools
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -16,7 +18,17 @@ import numpy as np
 
 from gazesim.scenarios.schema import TaskStep
 
-__all__ = ["TaskProgram", "arrangement", "container_of", "cup_number", "nested_in_order", "structure_of", "step_label"]
+__all__ = [
+    "TaskProgram",
+    "arrangement",
+    "container_of",
+    "cup_number",
+    "is_seriation_chain",
+    "nested_in_order",
+    "step_label",
+    "structure_of",
+    "subassembly_orders",
+]
 
 SAY_S = 2.0  # s a 'say' step lasts from its utterance
 _CUP = re.compile(r"^cup(\d+)$")
@@ -33,6 +45,47 @@ def structure_of(world, outer: str) -> list[str]:
     cups = [o for o in world.object_ids if cup_number(o) is not None]
     inside = [c for c in cups if c != outer and world.contains(outer, c)]
     return sorted([outer, *inside], key=lambda c: cup_number(c) or 0)
+
+
+def is_seriation_chain(steps: Sequence[TaskStep]) -> bool:
+    """Whether ``steps`` nest a row of cups by size: each a ``place-into`` of a cup into the
+    next larger one, the target of each the object of the next (``1→2, 2→3, …``)."""
+    if not steps or any(s.action != "place-into" or s.target is None for s in steps):
+        return False
+    numbers = [(cup_number(s.object), cup_number(s.target or "")) for s in steps]
+    if any(a is None or b is None or a >= b for a, b in numbers):
+        return False
+    return all(s.target == nxt.object for s, nxt in zip(steps, steps[1:]))
+
+
+def subassembly_orders(n_steps: int) -> list[tuple[int, ...]]:
+    """Every order of a seriation chain's ``n_steps`` steps that nests by sub-assembly.
+
+    Step ``k`` of the chain puts cup ``k`` into cup ``k+1``. Done in any order, the steps end
+    with every cup in the next larger one: step ``k`` grasps cup ``k`` (the outer cup of what
+    is nested in it so far) and places it into cup ``k+1`` (the inner cup of its structure).
+    The order is a sub-assembly (Greenfield et al. 1972; the attention-framework paper (n.d.),
+    section 2.3: "a previously constructed structure consisting of two or more cups is moved
+    as a unit in another cup or cup structure") when at least one step moves a structure,
+    i.e. some step ``k`` comes after step ``k-1``: every order but the one that builds from the
+    largest cup down, a single cup at a time. For five cups that is 23 of the 24 orders; a
+    chain of one step has its one order.
+
+    Examples
+    --------
+    >>> subassembly_orders(2)
+    [(0, 1)]
+    >>> len(subassembly_orders(4))
+    23
+    """
+    if n_steps < 1:
+        raise ValueError(f"n_steps={n_steps}: expected at least one step")
+    orders = []
+    for order in itertools.permutations(range(n_steps)):
+        where = {step: i for i, step in enumerate(order)}
+        if n_steps == 1 or any(where[k - 1] < where[k] for k in range(1, n_steps)):
+            orders.append(order)
+    return orders
 
 
 def _short(stimulus_id: str) -> str:

@@ -18,6 +18,12 @@ class InteractionSpec(TaskSpec):
     shuffle_cups: bool = Field(
         False, description="each episode puts the cups in the scene's cup places in a random order"
     )
+    draw_program: bool = Field(
+        False,
+        description="each episode demonstrates the seriation's steps in an order drawn at random "
+        "from the sub-assembly orders (a seriation whose steps are a chain 1→2, 2→3, …; "
+        "see gazesim.agents.interaction.program.subassembly_orders)",
+    )
     shuffle_steps: bool = Field(
         False,
         description="each episode demonstrates the steps in a random order (not for a seriation, "

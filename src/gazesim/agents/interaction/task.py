@@ -17,7 +17,15 @@ from gymnasium import spaces
 
 from gazesim.agents.interaction import results
 from gazesim.agents.interaction.looking import AgentState, gaze_sample, top_down
-from gazesim.agents.interaction.program import TaskProgram, arrangement, container_of, nested_in_order, structure_of
+from gazesim.agents.interaction.program import (
+    TaskProgram,
+    arrangement,
+    container_of,
+    is_seriation_chain,
+    nested_in_order,
+    structure_of,
+    subassembly_orders,
+)
 from gazesim.agents.interaction.spec import InteractionSpec
 from gazesim.agents.motor import MotorController, MotorStatus
 from gazesim.attention import AttentionSystem, Stimuli
@@ -59,6 +67,18 @@ class InteractionTask(Task):
                     raise ValueError(f"task.steps.{i}: unknown object '{ref}' (known: {sorted(known)})")
         if scenario.task.shuffle_steps and cls.kind == "seriation":
             raise ValueError("task.shuffle_steps: a seriation's steps build on each other and keep their order")
+        if scenario.task.draw_program and not (cls.kind == "seriation" and is_seriation_chain(scenario.task.steps)):
+            raise ValueError(
+                "task.draw_program: needs a seriation whose steps are a chain of cups into the next larger "
+                "(cup1→cup2, cup2→cup3, …)"
+            )
+        for name, spec in scenario.agents.items():
+            if spec.baseline != "none" and (spec.role is not Role.IMITATOR or cls.kind != "seriation"):
+                raise ValueError(f"agents.{name}.baseline: only an imitator of a seriation has a baseline")
+            if spec.baseline == "random" and not is_seriation_chain(scenario.task.steps):
+                raise ValueError(
+                    f"agents.{name}.baseline: 'random' draws an order of a chain of steps (cup1→cup2, cup2→cup3, …)"
+                )
         _check_layout_variation(scenario)
 
     # construction ---------------------------------------------------------------------------
@@ -139,8 +159,8 @@ class InteractionTask(Task):
 
     def _vary_layout(self, world: Any, rng: np.random.Generator) -> None:
         """The episode's own layout and step order: the cups in a shuffled order of their
-        places, the steps in a shuffled order (each where the task asks for it), then every
-        object shifted by up to ``layout_jitter_m``."""
+        places, the steps in a shuffled order or a drawn sub-assembly order (each where the
+        task asks for it), then every object shifted by up to ``layout_jitter_m``."""
         self._base_layout = dict(self._scene_layout)
         cups = [o for o in self.objects if world.object_body(o).shape == "cup"]
         if self.spec.shuffle_cups and len(cups) > 1:
@@ -157,6 +177,9 @@ class InteractionTask(Task):
         steps = list(self.spec.steps)
         if self.spec.shuffle_steps and len(steps) > 1:
             steps = [steps[int(k)] for k in rng.permutation(len(steps))]
+        if self.spec.draw_program:
+            orders = subassembly_orders(len(steps))
+            steps = [steps[k] for k in orders[int(rng.integers(len(orders)))]]
         self.program = TaskProgram(self.spec.model_copy(update={"steps": steps}), self.demonstrator)
         self._jitter_layout(world, rng)
 
