@@ -102,6 +102,10 @@ class TaskStep(_Strict):
         return self
 
 
+MAX_LINK_S = 60.0
+"""Longest dwell a precedence link can be asked for, seconds."""
+
+
 class AgentSpec(_Strict):
     """One agent: its role, its attention system and, for an imitator, its stage."""
 
@@ -116,6 +120,19 @@ class AgentSpec(_Strict):
         le=2.0,
         description="scripted demonstrator: how long before its hand is due at a movement's goal "
         "its gaze cue moves there (Land et al. 1999: about 0.5 s)",
+    )
+    link_share: float = Field(
+        default=0.5,
+        ge=0.0,
+        le=1.0,
+        description="imitator: a precedence link holds when its action got at least this share of the "
+        "object gaze during it (an input: the attention-framework paper, n.d., gives no number)",
+    )
+    min_link_s: float = Field(
+        default=0.2,
+        ge=0.0,
+        le=MAX_LINK_S,
+        description="imitator: ...and at least this many seconds of it (an input)",
     )
     baseline: Literal["none", "size-prior", "random"] = Field(
         default="none",

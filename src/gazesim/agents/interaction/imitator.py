@@ -34,7 +34,7 @@ import numpy as np
 
 from gazesim.agents.interaction.demonstrator import PlanExecutor, action, nearer_hand, plan_step
 from gazesim.agents.interaction.program import subassembly_orders
-from gazesim.agents.interaction.watching import Segment, Watcher, object_features
+from gazesim.agents.interaction.watching import LINK_SHARE, Segment, Watcher, object_features
 from gazesim.scenarios.schema import Stage, TaskStep
 from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, StimulusKind
 
@@ -61,6 +61,9 @@ class ImitatorPolicy:
         False for an imitator that only watches (every imitator but the first).
     control_period
         Seconds per control tick.
+    min_link_s, link_share
+        The precedence link's cut-offs: the least dwell (s) and share of the object gaze an
+        action must have had to be recovered (:meth:`~gazesim.agents.interaction.watching.Watcher.recovered`).
     baseline
         ``"none"``: reproduce what was recovered; ``"size-prior"`` or ``"random"``: never use
         it (see the module docstring).
@@ -80,6 +83,7 @@ class ImitatorPolicy:
         scan_s: float = 1.0,
         attend_timeout_s: float = 3.0,
         min_link_s: float = 0.2,
+        link_share: float = LINK_SHARE,
         lead_s: float = 0.5,
         baseline: Literal["none", "size-prior", "random"] = "none",
     ) -> None:
@@ -87,6 +91,7 @@ class ImitatorPolicy:
         self.baseline = baseline
         self.stage, self.vigilance, self.period = stage, vigilance, control_period
         self.reproduce, self.scan_s, self.min_link_s = reproduce, scan_s, min_link_s
+        self.link_share = link_share
         self.attend_timeout_s = attend_timeout_s
         self.executor = PlanExecutor(name, spaces, table_half=table_half, lead_s=lead_s)
         self.table_half = table_half
@@ -132,7 +137,7 @@ class ImitatorPolicy:
         if self.imitation_t is None:
             self.imitation_t = self.t
             assert self.watcher is not None
-            self.recovered = self.watcher.recovered(self.min_link_s) if self.baseline == "none" else []
+            self.recovered = self.watcher.recovered(self.min_link_s, self.link_share) if self.baseline == "none" else []
         if self.t - self.imitation_t < self.scan_s:
             self.scanned |= {i for i in range(len(self.spaces.stimuli)) if obs["visible"][i]}
             return action(self.spaces, table_half=self.table_half)

@@ -41,5 +41,7 @@ def interaction_policies(scenario: Scenario, spaces: Mapping[str, AgentSpaces]) 
                 table_half=table_half,
                 reproduce=name == scenario.imitators[0],
                 baseline=spec.baseline,
+                min_link_s=spec.min_link_s,
+                link_share=spec.link_share,
             )
     return policies
