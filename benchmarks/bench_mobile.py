@@ -58,6 +58,9 @@ PAPER_TABLE4 = {  # Banjanovic-Mehmedovic et al. (2012), Table 4: real (d, alpha
 }
 
 
+DECAY = 0.01  # this timing benchmark's own weight decay, an input (the task chooses its own on validation)
+
+
 def emit(name: str, value: float, unit: str, **peers: float) -> None:
     print(json.dumps({"name": name, "value": round(float(value), 4), "unit": unit, **peers}), flush=True)
 
@@ -98,7 +101,7 @@ def main() -> None:
     best = TABLE3_CONFIGS[BEST]
     child = rng.spawn(len(TABLE3_CONFIGS))[BEST]  # the Generator error_table gives this row
     start = time.perf_counter()
-    net = train_network(x[train], k[train], hidden=best.hidden, max_epochs=best.epochs, rng=child)
+    net = train_network(x[train], k[train], hidden=best.hidden, max_epochs=best.epochs, weight_decay=DECAY, rng=child)
     emit("training_time_best_config", time.perf_counter() - start, "s", epochs=net.nfev)
     e_d, e_a = position_errors(k[test], net.predict(x[test]))
     emit("test_rms_best_config", table3_rms(e_d, e_a), "", paper=PAPER_TABLE3[BEST][4])
@@ -123,7 +126,7 @@ def main() -> None:
     if args.no_table:
         return
     start = time.perf_counter()
-    table, _, _ = error_table(x, k, np.random.default_rng(args.seed))
+    table, _, _ = error_table(x, k, np.random.default_rng(args.seed), weight_decay=DECAY)
     emit("training_time_table3", time.perf_counter() - start, "s")
     for (_, row), paper in zip(table.iterrows(), PAPER_TABLE3, strict=True):
         tag = f"L{int(row.L)}_N{int(row.N_n)}_M{int(row.M_ne)}_lr{row.L_r:g}"

@@ -38,6 +38,7 @@ from gazesim.agents.ball_approach.scene import results_from_table
 
 DATASET = Path(__file__).parent / "data" / "ball_approach_102.csv"
 BEST = TABLE3_CONFIGS[5]  # Banjanovic-Mehmedovic et al.'s (2012) best: 2 hidden layers, 20 units, 500 epochs
+DECAY = 0.01  # these tests' own input: the task chooses its decay on a validation split (tuned_table)
 
 
 @lru_cache(maxsize=1)
@@ -101,7 +102,9 @@ def test_position_errors_by_hand():
 @cache
 def best_network(seed: int):
     x, k = dataset()
-    table, (net,), (train, test, predict) = error_table(x, k, np.random.default_rng(seed), configs=(BEST,))
+    table, (net,), (train, test, predict) = error_table(
+        x, k, np.random.default_rng(seed), configs=(BEST,), weight_decay=DECAY
+    )
     return net, train, test, predict, table.iloc[0]
 
 
@@ -122,7 +125,9 @@ def test_best_configuration_errs_within_the_papers_table3(seed):
 def test_error_table_rows_are_the_networks_scores():
     x, k = dataset()
     configs = (NetworkConfig(1, 10, 60, 0.001), NetworkConfig(2, 10, 60, 0.01))
-    table, nets, (train, test, predict) = error_table(x, k, np.random.default_rng(4), configs=configs)
+    table, nets, (train, test, predict) = error_table(
+        x, k, np.random.default_rng(4), configs=configs, weight_decay=DECAY
+    )
     assert list(table.columns) == [
         "L",
         "N_n",

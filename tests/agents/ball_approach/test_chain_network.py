@@ -36,7 +36,7 @@ def test_fits_a_smooth_map_and_generalises():
     def target(v):
         return np.column_stack([np.sin(np.radians(v[:, 1])) * v[:, 0] / 10, (v[:, 1] - 90) / 10])
 
-    net = train_network(x, target(x), hidden=(10,), max_epochs=300, rng=np.random.default_rng(0))
+    net = train_network(x, target(x), hidden=(10,), max_epochs=300, weight_decay=0.01, rng=np.random.default_rng(0))
     assert np.sqrt(np.mean((net.predict(x) - target(x)) ** 2)) < 0.05
     fresh = rng.uniform([20, 10], [60, 170], (40, 2))
     assert np.sqrt(np.mean((net.predict(fresh) - target(fresh)) ** 2)) < 0.15
@@ -53,9 +53,9 @@ def test_linear_targets_in_their_own_units():
 def test_the_seed_decides_the_weights():
     rng = np.random.default_rng(5)
     x, y = rng.uniform(-1, 1, (30, 2)), rng.uniform(-1, 1, (30, 4))
-    a = train_network(x, y, hidden=(5,), max_epochs=20, rng=np.random.default_rng(7))
-    b = train_network(x, y, hidden=(5,), max_epochs=20, rng=np.random.default_rng(7))
-    c = train_network(x, y, hidden=(5,), max_epochs=20, rng=np.random.default_rng(8))
+    a = train_network(x, y, hidden=(5,), max_epochs=20, weight_decay=0.01, rng=np.random.default_rng(7))
+    b = train_network(x, y, hidden=(5,), max_epochs=20, weight_decay=0.01, rng=np.random.default_rng(7))
+    c = train_network(x, y, hidden=(5,), max_epochs=20, weight_decay=0.01, rng=np.random.default_rng(8))
     np.testing.assert_array_equal(a.params, b.params)
     assert not np.array_equal(a.params, c.params)
 
@@ -64,7 +64,7 @@ def test_inputs_are_not_modified():
     rng = np.random.default_rng(0)
     x, y = rng.uniform(-1, 1, (20, 2)), rng.uniform(-1, 1, (20, 4))
     x0, y0 = x.copy(), y.copy()
-    net = train_network(x, y, hidden=(3,), max_epochs=10, rng=rng)
+    net = train_network(x, y, hidden=(3,), max_epochs=10, weight_decay=0.01, rng=rng)
     net.predict(x)
     np.testing.assert_array_equal(x, x0)
     np.testing.assert_array_equal(y, y0)
@@ -83,7 +83,7 @@ def test_inputs_are_not_modified():
     ],
 )
 def test_bad_training_arguments(kwargs, message):
-    args = {"x": np.zeros((20, 2)), "y": np.zeros((20, 4)), "rng": np.random.default_rng(0)}
+    args = {"x": np.zeros((20, 2)), "y": np.zeros((20, 4)), "weight_decay": 0.01, "rng": np.random.default_rng(0)}
     args.update(kwargs)
     x, y = args.pop("x"), args.pop("y")
     with pytest.raises(ValueError, match=message):
@@ -92,7 +92,9 @@ def test_bad_training_arguments(kwargs, message):
 
 def test_predict_checks_its_input_width():
     rng = np.random.default_rng(0)
-    net = train_network(rng.uniform(size=(20, 2)), rng.uniform(size=(20, 4)), hidden=(3,), max_epochs=5, rng=rng)
+    net = train_network(
+        rng.uniform(size=(20, 2)), rng.uniform(size=(20, 4)), hidden=(3,), max_epochs=5, weight_decay=0.01, rng=rng
+    )
     with pytest.raises(ValueError, match="x"):
         net.predict(np.zeros((3, 3)))
 

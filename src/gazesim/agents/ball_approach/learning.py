@@ -225,14 +225,15 @@ def error_table(
     rng: np.random.Generator,
     *,
     configs: Sequence[NetworkConfig] = TABLE3_CONFIGS,
-    weight_decay: float = 1e-2,
+    weight_decay: float,
     split: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
 ) -> tuple[pd.DataFrame, list[ChainNetwork], tuple[np.ndarray, np.ndarray, np.ndarray]]:
     """Banjanovic-Mehmedovic et al.'s (2012) Table 3 on a data set: one network per configuration, its errors.
 
     The split is drawn once from ``rng`` (unless given) and shared by all rows; each row's
     initial weights come from its own child Generator, so rows that differ only in the
-    learning rate are separate trainings, as the paper's are.
+    learning rate are separate trainings, as the paper's are. ``weight_decay`` is the caller's
+    (every row's); :func:`tuned_table` chooses it on a validation split instead.
 
     Returns
     -------

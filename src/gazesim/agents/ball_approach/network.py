@@ -162,7 +162,7 @@ def train_network(
     *,
     hidden: tuple[int, ...] = (20,),
     max_epochs: int = 500,
-    weight_decay: float = 1e-2,
+    weight_decay: float,
     rng: np.random.Generator,
     validation: tuple[np.ndarray, np.ndarray] | None = None,
     max_fail: int = 6,
@@ -182,7 +182,9 @@ def train_network(
         Residual evaluations allowed (Banjanovic-Mehmedovic et al.'s (2012) M_ne).
     weight_decay
         Weight of the squared-weights penalty, relative to the squared error on the
-        [-1, 1]-scaled targets (see the module docstring); >= 0.
+        [-1, 1]-scaled targets (see the module docstring); >= 0. No default: the paper has
+        none, and :func:`~gazesim.agents.ball_approach.learning.tuned_table` chooses it on a
+        validation split.
     rng
         Source of the initial weights.
     validation
