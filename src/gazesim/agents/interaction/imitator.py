@@ -58,7 +58,8 @@ class ImitatorPolicy:
     vigilance
         The categorical memory's vigilance.
     reproduce
-        False for an imitator that only watches (every imitator but the first).
+        False for an imitator that only watches (every imitator but the first): it still
+        recovers a sequence from what it saw from its seat, and reports it.
     control_period
         Seconds per control tick.
     min_link_s, link_share
@@ -127,7 +128,10 @@ class ImitatorPolicy:
         if self._last_watched is not None:
             self.watcher.flush(*self._last_watched)
             self._last_watched = None
-        if not self.reproduce:
+        if not self.reproduce:  # it recovers from its own seat, and leaves the acting to the first imitator
+            if self.imitation_t is None:
+                self.imitation_t = self.t
+                self.recovered = self._recover()
             return action(self.spaces, table_half=self.table_half, finish=True)
         return self._reproduce(obs, info)
 
@@ -136,8 +140,7 @@ class ImitatorPolicy:
     def _reproduce(self, obs: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]:
         if self.imitation_t is None:
             self.imitation_t = self.t
-            assert self.watcher is not None
-            self.recovered = self.watcher.recovered(self.min_link_s, self.link_share) if self.baseline == "none" else []
+            self.recovered = self._recover()
         if self.t - self.imitation_t < self.scan_s:
             self.scanned |= {i for i in range(len(self.spaces.stimuli)) if obs["visible"][i]}
             return action(self.spaces, table_half=self.table_half)
@@ -171,6 +174,11 @@ class ImitatorPolicy:
             step = TaskStep(action="move", object=acting, to=point)
         self.executor.start(plan_step(step, hand))
         return self.executor.act(info)
+
+    def _recover(self) -> list[Segment]:
+        """What it watched, as the segments whose links hold (none for a baseline)."""
+        assert self.watcher is not None
+        return self.watcher.recovered(self.min_link_s, self.link_share) if self.baseline == "none" else []
 
     def _finish(self, info: dict[str, Any]) -> dict[str, Any]:
         self.idle_since = self.t if self.idle_since is None else self.idle_since

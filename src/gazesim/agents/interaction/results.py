@@ -153,6 +153,8 @@ def summarise(task: Any, record: Any, reports: Mapping[str, Any]) -> dict[str, A
         }
     for imitator in scenario.imitators:
         attention.setdefault("joint_attention", {})[imitator] = _joint_share(timeline, demonstrator, imitator)
+    if "imitation" in found:
+        out["seats"] = _seats(scenario, reports, found["demonstration"]["actions"], attention["joint_attention"])
     said = {step.object: step.utterance for step in scenario.task.steps if step.action == "say" and step.utterance}
     return {
         "outcome": out,
@@ -163,6 +165,24 @@ def summarise(task: Any, record: Any, reports: Mapping[str, Any]) -> dict[str, A
             for t, who, obj in record.task["utterances"]
         ],
     }
+
+
+def _seats(
+    scenario: Any, reports: Mapping[str, Any], demonstrated: list, joint: Mapping[str, float | None]
+) -> dict[str, dict[str, Any]]:
+    """Every imitator's own recovery, from its own seat: what it recovered, its agreement with
+    the demonstration, its joint attention, and whether it is the one that reproduced."""
+    seats = {}
+    for k, name in enumerate(scenario.imitators):
+        recovered = (reports.get(name) or {}).get("recovered_sequence", [])
+        shared = joint.get(name)
+        seats[name] = {
+            "reproduces": k == 0,
+            "recovered_sequence": recovered,
+            "recovered_agreement": round(sequence_agreement(recovered, demonstrated), 4),
+            "joint_attention": None if shared is None else round(float(shared), 4),
+        }
+    return seats
 
 
 def headline(summary: Mapping[str, Any]) -> str:
