@@ -212,6 +212,17 @@ class Humanoid:
         """Centre of a hand, world frame."""
         return self.link_position(self.hand_link[hand])
 
+    def hand_positions(self) -> np.ndarray:
+        """Centres of the left and right hand, world frame, (2, 3): :meth:`hand_position` of
+        both, read in one ``getLinkStates`` call."""
+        states = p.getLinkStates(
+            self.uid,
+            (self.hand_link["left"], self.hand_link["right"]),
+            computeForwardKinematics=True,
+            physicsClientId=self._client,
+        )
+        return np.array([states[0][4], states[1][4]])
+
     def joint_state(self) -> np.ndarray:
         """Angles then velocities of the 10 revolute joints (neck, left arm, right arm)."""
         states = p.getJointStates(self.uid, self.revolute, physicsClientId=self._client)

@@ -330,7 +330,7 @@ class InteractionTask(Task):
             "saliency": saliency.astype(np.float32),
             "fixation": int(fix.index + 1) if fix is not None else 0,
             "joints": humanoid.joint_state().astype(np.float32),
-            "hands": np.array([humanoid.hand_position("left"), humanoid.hand_position("right")], np.float32),
+            "hands": humanoid.hand_positions().astype(np.float32),
             "partner_gaze": partner_gaze,
             "partner_gaze_available": available,
             "part": int(self.current_part),

@@ -42,6 +42,12 @@ def object_features(colour: np.ndarray, size: float) -> np.ndarray:
     return np.clip(np.append(colour, size / SIZE_SCALE), 0.0, 1.0)
 
 
+def row_norms(x: np.ndarray) -> np.ndarray:
+    """The Euclidean norm of each row of a real 2-d array: ``np.linalg.norm(x, axis=1)``, the
+    same products and sums, without its checks and dispatch."""
+    return np.sqrt(np.add.reduce(x * x, axis=1))
+
+
 class PerceptMemory:
     """Where each stimulus was last seen, kept for ``memory_s`` seconds.
 
@@ -56,7 +62,7 @@ class PerceptMemory:
 
     def update(self, t: float, positions: np.ndarray, velocities: np.ndarray, visible: np.ndarray):
         seen = visible.astype(bool)
-        self.positions[seen] = positions[seen]
+        np.copyto(self.positions, positions, where=seen[:, None])
         self.seen_at[seen] = t
         known = t - self.seen_at <= self.memory_s
         where = np.where(known[:, None], self.positions, np.nan)
@@ -121,16 +127,11 @@ class HandEventDetector:
         inside the rim of a larger object that it sees at rest (it went into it); otherwise
         the release waits until the imitator looks.
         """
-        speed = np.linalg.norm(velocities, axis=1)
+        speed = row_norms(velocities)
         if not self.carried:
             hands = positions[self.hand_indices]
-            moving = [
-                i
-                for i in self.object_indices
-                if visible[i]
-                and speed[i] > MOVING_SPEED
-                and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND
-            ]
+            fast = (speed > MOVING_SPEED) & visible.astype(bool)  # NaN (not seen) is not fast
+            moving = [i for i in self.object_indices if fast[i] and np.min(row_norms(hands - positions[i])) < NEAR_HAND]
             if moving:
                 self.carried, self.resting_since, self.grasp_t = moving, None, t
                 self.start = positions.copy()
@@ -191,7 +192,7 @@ class Watcher:
         self.segments: list[Segment] = []
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
-        self._features: dict[str, np.ndarray] = {}
+        self._settled: tuple[bytes, float] | None = None
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
         """Take one tick of observation (the imitator's own fixation included)."""
@@ -201,7 +202,7 @@ class Watcher:
             self.dwell[fixated] = self.dwell.get(fixated, 0.0) + dt
             if int(obs["kinds"][fixation]) == StimulusKind.OBJECT:
                 self.ever_fixated.add(fixated)
-                self.memory.learn(self._feature(obs, fixation))
+                self._learn(obs["colours"][fixation], float(obs["sizes"][fixation]))
         visible = obs["visible"].astype(bool)
         positions, velocities = self.percepts.update(t, obs["positions"], obs["velocities"], visible)
         event = self.detector.update(t, positions, velocities, visible, obs["sizes"])
@@ -219,10 +220,24 @@ class Watcher:
             positions, _ = self.percepts.update(t, obs["positions"], obs["velocities"], obs["visible"].astype(bool))
             self._close_segment(t, {**obs, "positions": positions}, carried)
 
+    def _learn(self, colour: np.ndarray, size: float) -> None:
+        """Present a fixated object to the categorical memory.
+
+        Learning is a deterministic function of the memory's prototypes and the input, so an
+        input whose presentation left every prototype as it was (fast learning settles in one
+        presentation) would leave them so again: while the same object stays fixated it is
+        not presented again, until some other input changes the memory.
+        """
+        key = (colour.tobytes(), size)
+        if key == self._settled:
+            return
+        before = self.memory.weights.copy()  # learning updates a prototype in place
+        self.memory.learn(object_features(colour.astype(float), size))
+        after = self.memory.weights
+        self._settled = key if after.shape == before.shape and np.array_equal(after, before) else None
+
     def _feature(self, obs: dict, i: int) -> np.ndarray:
-        features = object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
-        self._features[self.stimuli[i]] = features
-        return features
+        return object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
 
     def _close_segment(self, t: float, obs: dict, indices: list[int]) -> None:
         sizes = obs["sizes"]
