@@ -300,7 +300,10 @@ def _box_test(shape: tuple[int, ...], low: list[float], high: list[float]):
         if type(value) is not np.ndarray or value.shape != shape or value.dtype.kind != "f":
             return False
         # NaN fails both comparisons; infinities fall outside finite bounds
-        return all(lo <= v <= hi and math.isfinite(v) for v, (lo, hi) in zip(value.tolist(), bounds))
+        for v, (lo, hi) in zip(value.tolist(), bounds):
+            if not (lo <= v <= hi and math.isfinite(v)):
+                return False
+        return True
 
     return fits
 

@@ -32,7 +32,10 @@ def action(
     table_half: tuple[float, float] = (1.0, 1.0),
 ) -> dict[str, Any]:
     """Encode a command, a look cue and an utterance as the env's action mapping."""
-    return encode_action(spaces, AgentAction(command or Command(), look, say, finish), table_half=table_half)
+    return encode_action(spaces, AgentAction(command or _IDLE, look, say, finish), table_half=table_half)
+
+
+_IDLE = Command()  # commands are frozen: one instance serves every idle action
 
 
 def plan_step(step: TaskStep, hand: str) -> list[Command]:

@@ -364,6 +364,7 @@ class InteractionTask(Task):
         schema, target = state.motor.current
         ends_at = state.motor.ends_at
         remaining = (ends_at - t) if ends_at is not None else state.motor.duration
+        step = self.program.current if agent == self.demonstrator else None
         return {
             "t": t,
             "phase": self.phase(),
@@ -378,9 +379,7 @@ class InteractionTask(Task):
                 "hand": state.command.hand if state.command is not None else None,
             },
             "events": [(float(e_t), k, h, o) for e_t, k, h, o in state.new_events],
-            "step": self.program.current.model_dump(mode="json")
-            if agent == self.demonstrator and self.program.current
-            else None,
+            "step": step.model_dump(mode="json") if step else None,
             "utterances": [(float(u_t), w, o) for u_t, w, o in self.utterances if t - u_t < 1.0 / self.hz + 1e-9],
         }
 

@@ -128,10 +128,13 @@ class HandEventDetector:
         the release waits until the imitator looks.
         """
         speed = row_norms(velocities)
+        fast = speed > MOVING_SPEED  # NaN (not seen now) is not fast
+        hands = positions[self.hand_indices]
         if not self.carried:
-            hands = positions[self.hand_indices]
-            fast = (speed > MOVING_SPEED) & visible.astype(bool)  # NaN (not seen) is not fast
-            moving = [i for i in self.object_indices if fast[i] and np.min(row_norms(hands - positions[i])) < NEAR_HAND]
+            seen_fast = fast & visible.astype(bool)
+            moving = [
+                i for i in self.object_indices if seen_fast[i] and np.min(row_norms(hands - positions[i])) < NEAR_HAND
+            ]
             if moving:
                 self.carried, self.resting_since, self.grasp_t = moving, None, t
                 self.start = positions.copy()
@@ -140,10 +143,9 @@ class HandEventDetector:
             return None
         assert self.highest is not None
         self.highest = np.fmax(self.highest, positions[:, 2])
-        now_moving = [i for i in self.object_indices if speed[i] > MOVING_SPEED and i not in self.carried]
-        hands = positions[self.hand_indices]
+        now_moving = [i for i in self.object_indices if fast[i] and i not in self.carried]
         for i in now_moving:  # a structure lifted with the grasped cup joins the carry
-            if t - self.grasp_t <= JOIN_S and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND:
+            if t - self.grasp_t <= JOIN_S and np.min(row_norms(hands - positions[i])) < NEAR_HAND:
                 self.carried.append(i)
         if self.carried and all(self._resting(i, speed, positions, visible, sizes) for i in self.carried):
             self.resting_since = t if self.resting_since is None else self.resting_since
