@@ -194,7 +194,7 @@ class Watcher:
         self.segments: list[Segment] = []
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
-        self._settled: tuple[bytes, float] | None = None
+        self._settled: tuple[str, bytes, float] | None = None  # an input _learn need not present again
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
         """Take one tick of observation (the imitator's own fixation included)."""
@@ -227,10 +227,10 @@ class Watcher:
 
         Learning is a deterministic function of the memory's prototypes and the input, so an
         input whose presentation left every prototype as it was (fast learning settles in one
-        presentation) would leave them so again: while the same object stays fixated it is
-        not presented again, until some other input changes the memory.
+        presentation) would leave them so again: it is not presented again until another
+        input has been (the memory learns only through here).
         """
-        key = (colour.tobytes(), size)
+        key = (colour.dtype.str, colour.tobytes(), size)
         if key == self._settled:
             return
         before = self.memory.weights.copy()  # learning updates a prototype in place
