@@ -353,7 +353,7 @@ class InteractionTask(Task):
             "saliency": saliency.astype(np.float32),
             "fixation": int(fix.index + 1) if fix is not None else 0,
             "joints": humanoid.joint_state().astype(np.float32),
-            "hands": np.array([humanoid.hand_position("left"), humanoid.hand_position("right")], np.float32),
+            "hands": humanoid.hand_positions().astype(np.float32),
             "partner_gaze": partner_gaze,
             "partner_gaze_available": available,
             "part": int(self.current_part),
@@ -387,6 +387,7 @@ class InteractionTask(Task):
         schema, target = state.motor.current
         ends_at = state.motor.ends_at
         remaining = (ends_at - t) if ends_at is not None else state.motor.duration
+        step = self.program.current if agent == self.demonstrator else None
         return {
             "t": t,
             "phase": self.phase(),
@@ -401,9 +402,7 @@ class InteractionTask(Task):
                 "hand": state.command.hand if state.command is not None else None,
             },
             "events": [(float(e_t), k, h, o) for e_t, k, h, o in state.new_events],
-            "step": self.program.current.model_dump(mode="json")
-            if agent == self.demonstrator and self.program.current
-            else None,
+            "step": step.model_dump(mode="json") if step else None,
             "utterances": [(float(u_t), w, o) for u_t, w, o in self.utterances if t - u_t < 1.0 / self.hz + 1e-9],
         }
 

@@ -42,6 +42,12 @@ def object_features(colour: np.ndarray, size: float) -> np.ndarray:
     return np.clip(np.append(colour, size / SIZE_SCALE), 0.0, 1.0)
 
 
+def row_norms(x: np.ndarray) -> np.ndarray:
+    """The Euclidean norm of each row of a real 2-d array: ``np.linalg.norm(x, axis=1)``, the
+    same products and sums, without its checks and dispatch."""
+    return np.sqrt(np.add.reduce(x * x, axis=1))
+
+
 class PerceptMemory:
     """Where each stimulus was last seen, kept for ``memory_s`` seconds.
 
@@ -56,7 +62,7 @@ class PerceptMemory:
 
     def update(self, t: float, positions: np.ndarray, velocities: np.ndarray, visible: np.ndarray):
         seen = visible.astype(bool)
-        self.positions[seen] = positions[seen]
+        np.copyto(self.positions, positions, where=seen[:, None])
         self.seen_at[seen] = t
         known = t - self.seen_at <= self.memory_s
         where = np.where(known[:, None], self.positions, np.nan)
@@ -121,15 +127,13 @@ class HandEventDetector:
         inside the rim of a larger object that it sees at rest (it went into it); otherwise
         the release waits until the imitator looks.
         """
-        speed = np.linalg.norm(velocities, axis=1)
+        speed = row_norms(velocities)
+        fast = speed > MOVING_SPEED  # NaN (not seen now) is not fast
+        hands = positions[self.hand_indices]
         if not self.carried:
-            hands = positions[self.hand_indices]
+            seen_fast = fast & visible.astype(bool)
             moving = [
-                i
-                for i in self.object_indices
-                if visible[i]
-                and speed[i] > MOVING_SPEED
-                and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND
+                i for i in self.object_indices if seen_fast[i] and np.min(row_norms(hands - positions[i])) < NEAR_HAND
             ]
             if moving:
                 self.carried, self.resting_since, self.grasp_t = moving, None, t
@@ -139,10 +143,9 @@ class HandEventDetector:
             return None
         assert self.highest is not None
         self.highest = np.fmax(self.highest, positions[:, 2])
-        now_moving = [i for i in self.object_indices if speed[i] > MOVING_SPEED and i not in self.carried]
-        hands = positions[self.hand_indices]
+        now_moving = [i for i in self.object_indices if fast[i] and i not in self.carried]
         for i in now_moving:  # a structure lifted with the grasped cup joins the carry
-            if t - self.grasp_t <= JOIN_S and np.min(np.linalg.norm(hands - positions[i], axis=1)) < NEAR_HAND:
+            if t - self.grasp_t <= JOIN_S and np.min(row_norms(hands - positions[i])) < NEAR_HAND:
                 self.carried.append(i)
         if self.carried and all(self._resting(i, speed, positions, visible, sizes) for i in self.carried):
             self.resting_since = t if self.resting_since is None else self.resting_since
@@ -191,7 +194,7 @@ class Watcher:
         self.segments: list[Segment] = []
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
-        self._features: dict[str, np.ndarray] = {}
+        self._settled: tuple[str, bytes, float] | None = None  # an input _learn need not present again
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
         """Take one tick of observation (the imitator's own fixation included)."""
@@ -201,7 +204,7 @@ class Watcher:
             self.dwell[fixated] = self.dwell.get(fixated, 0.0) + dt
             if int(obs["kinds"][fixation]) == StimulusKind.OBJECT:
                 self.ever_fixated.add(fixated)
-                self.memory.learn(self._feature(obs, fixation))
+                self._learn(obs["colours"][fixation], float(obs["sizes"][fixation]))
         visible = obs["visible"].astype(bool)
         positions, velocities = self.percepts.update(t, obs["positions"], obs["velocities"], visible)
         event = self.detector.update(t, positions, velocities, visible, obs["sizes"])
@@ -219,10 +222,24 @@ class Watcher:
             positions, _ = self.percepts.update(t, obs["positions"], obs["velocities"], obs["visible"].astype(bool))
             self._close_segment(t, {**obs, "positions": positions}, carried)
 
+    def _learn(self, colour: np.ndarray, size: float) -> None:
+        """Present a fixated object to the categorical memory.
+
+        Learning is a deterministic function of the memory's prototypes and the input, so an
+        input whose presentation left every prototype as it was (fast learning settles in one
+        presentation) would leave them so again: it is not presented again until another
+        input has been (the memory learns only through here).
+        """
+        key = (colour.dtype.str, colour.tobytes(), size)
+        if key == self._settled:
+            return
+        before = self.memory.weights.copy()  # learning updates a prototype in place
+        self.memory.learn(object_features(colour.astype(float), size))
+        after = self.memory.weights
+        self._settled = key if after.shape == before.shape and np.array_equal(after, before) else None
+
     def _feature(self, obs: dict, i: int) -> np.ndarray:
-        features = object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
-        self._features[self.stimuli[i]] = features
-        return features
+        return object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
 
     def _close_segment(self, t: float, obs: dict, indices: list[int]) -> None:
         sizes = obs["sizes"]
