@@ -9,6 +9,9 @@ elsewhere (the attention-framework paper, n.d., below eq. 4).
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy.special import expit
@@ -46,6 +49,7 @@ _WIDE = 24  # stimuli from which the colour contrast sums the context point-majo
 _F64 = np.dtype(np.float64)
 _SIXTH = np.array(1.0 / CONTEXT_POINTS)
 _ZERO = np.array(0.0)
+_HAND_CODE = int(StimulusKind.HAND)
 
 
 def sigmoid(x: ArrayLike) -> np.ndarray:
@@ -145,6 +149,118 @@ def _motion_contrast(v: np.ndarray, visible: np.ndarray, scale: float) -> np.nda
     # s_i - (sum_j s_j - s_i) / others: the excess over the others' mean speed (eq. 2)
     contrast = speed * (1.0 + 1.0 / others) - float(np.add.reduce(speed)) / others
     return expit(np.maximum(contrast, _ZERO if contrast.dtype is _F64 else 0.0) * (1.0 / scale))
+
+
+@numba.njit(cache=True, nogil=True)
+def _expit(x: float) -> float:  # pragma: no cover - compiled
+    """F(x) = 1 / (1 + e^-x) of one value (eq. 3), as ``scipy.special.expit`` computes it."""
+    return 1.0 / (1.0 + math.exp(-x))
+
+
+@numba.njit(cache=True, nogil=True)
+def _pairwise_block(a: np.ndarray, lo: int, n: int) -> float:  # pragma: no cover - compiled
+    """numpy's pairwise summation of ``a[lo:lo + n]`` for n <= 128: eight running sums."""
+    if n < 8:
+        res = -0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0, r1, r2, r3 = a[lo], a[lo + 1], a[lo + 2], a[lo + 3]
+    r4, r5, r6, r7 = a[lo + 4], a[lo + 5], a[lo + 6], a[lo + 7]
+    i, whole = lo + 8, lo + n - n % 8
+    while i < whole:
+        r0, r1, r2, r3 = r0 + a[i], r1 + a[i + 1], r2 + a[i + 2], r3 + a[i + 3]
+        r4, r5, r6, r7 = r4 + a[i + 4], r5 + a[i + 5], r6 + a[i + 6], r7 + a[i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    for j in range(i, lo + n):
+        res += a[j]
+    return res
+
+
+@numba.njit(cache=True, nogil=True)
+def _pairwise_sum(a: np.ndarray, lo: int, n: int) -> float:  # pragma: no cover - compiled
+    """The sum of ``a[lo:lo + n]`` in the order of numpy's pairwise summation, so that
+    ``0.0 + _pairwise_sum(a, 0, len(a))`` equals ``np.add.reduce`` of a contiguous float64
+    vector to the bit: blocks of at most 128 added up along the tree of halves (each a
+    multiple of 8 long) numpy recurses through, walked here with a stack (a recursive
+    function does not load from numba's cache)."""
+    if n <= 128:
+        return _pairwise_block(a, lo, n)
+    nodes = np.empty((128, 3), dtype=np.int64)  # (start, length, halves already pushed)
+    sums = np.empty(128)
+    top, held = 0, 0
+    nodes[0, 0], nodes[0, 1], nodes[0, 2] = lo, n, 0
+    while top >= 0:
+        start, length, split = nodes[top, 0], nodes[top, 1], nodes[top, 2]
+        if length <= 128:
+            sums[held] = _pairwise_block(a, start, length)
+            held += 1
+            top -= 1
+        elif split:  # both halves summed: combine them, left + right
+            sums[held - 2] = sums[held - 2] + sums[held - 1]
+            held -= 1
+            top -= 1
+        else:
+            half = length // 2
+            half -= half % 8
+            nodes[top, 2] = 1
+            nodes[top + 1, 0], nodes[top + 1, 1], nodes[top + 1, 2] = start + half, length - half, 0
+            nodes[top + 2, 0], nodes[top + 2, 1], nodes[top + 2, 2] = start, half, 0
+            top += 2
+    return sums[0]
+
+
+@numba.njit(cache=True, nogil=True)
+def _square_norm(x0: float, x1: float, x2: float) -> float:  # pragma: no cover - compiled
+    """x . x of a 3-vector in the order ``np.einsum("ij,ij->i", x, x)`` adds its terms."""
+    return (x0 * x0 + x2 * x2) + x1 * x1
+
+
+@numba.njit(cache=True, nogil=True)
+def _contrast_drive(
+    colours: np.ndarray,
+    context: np.ndarray,
+    velocities: np.ndarray,
+    kinds: np.ndarray,
+    visible: np.ndarray,
+    scale: float,
+    weights: np.ndarray,
+    out: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """The bottom-up part of eq. 4's drive, sum_j w_j V_j over the colour, motion and skin
+    units, into ``out``: the same numbers as :func:`_colour_contrast`, :func:`_motion_contrast`
+    and the skin unit combined with numpy (``weights``: w_colour, w_motion, w_skin F(0),
+    w_skin F(1)), without their temporaries."""
+    n, points = context.shape[0], context.shape[1]
+    seen = 0
+    for i in range(n):
+        seen += visible[i]
+    others = max(seen - 1, 1)
+    # eq. 1: an invisible stimulus reads speed 0; its motion contrast is then <= 0
+    for i in range(n):
+        speed = math.sqrt(_square_norm(velocities[i, 0], velocities[i, 1], velocities[i, 2]))
+        out[i] = speed * (1.0 if visible[i] else 0.0)
+    total = 0.0 + _pairwise_sum(out, 0, n)
+    gain, mean_share, per_scale = 1.0 + 1.0 / others, 1.0 / points, 1.0 / scale
+    for i in range(n):
+        # eq. 2-3, motion: the excess of s_i over the others' mean speed, rectified
+        contrast = out[i] * gain - total / others
+        if contrast < 0.0:
+            contrast = 0.0
+        motion = _expit(contrast * per_scale)
+        # eq. 1-3, colour: the reading against the mean of its N context readings
+        r0, r1, r2 = context[i, 0, 0], context[i, 0, 1], context[i, 0, 2]
+        for m in range(1, points):
+            r0, r1, r2 = r0 + context[i, m, 0], r1 + context[i, m, 1], r2 + context[i, m, 2]
+        d0 = colours[i, 0] - r0 * mean_share
+        d1 = colours[i, 1] - r1 * mean_share
+        d2 = colours[i, 2] - r2 * mean_share
+        colour = _expit(math.sqrt(_square_norm(d0, d1, d2)) * (1.0 if visible[i] else 0.0))
+        drive = colour * weights[0]
+        drive += motion * weights[1]
+        drive += weights[3] if (kinds[i] == _HAND_CODE and visible[i]) else weights[2]
+        out[i] = drive
 
 
 def skin_flag(kinds: ArrayLike, *, visible: ArrayLike | None = None) -> np.ndarray:

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -75,4 +78,41 @@ def select(s: np.ndarray, mask: np.ndarray, current: int, rng: np.random.Generat
         tied = np.flatnonzero(masked == top)
         if len(tied) > 1:
             return int(rng.choice(tied))
+    return best
+
+
+@numba.njit(cache=True, nogil=True)
+def _saliency_winner(
+    drive: np.ndarray, seen: np.ndarray, gain: float, visible: np.ndarray, shut: int, current: int, out: np.ndarray
+) -> int:  # pragma: no cover - compiled
+    """Eq. 4's saliency V_SA = F(drive - g V_I) into ``out``, then eq. 5's winner among the
+    visible units as :func:`select` picks it without an ``rng``; ``shut`` (-1: none), a unit
+    being shut down, reads 0 and cannot win. The same numbers as ``scipy.special.expit`` and
+    ``select`` over the masked array give."""
+    n = drive.shape[0]
+    for i in range(n):
+        if gain == 1.0:
+            x = drive[i] - seen[i]
+        elif gain != 0.0:
+            x = drive[i] - gain * seen[i]
+        else:
+            x = drive[i]
+        out[i] = 1.0 / (1.0 + math.exp(-x))
+    if shut >= 0:
+        out[shut] = 0.0
+    if n == 0:
+        return -1
+    # argmax of the saliencies with the ineligible units at -inf: the first maximum (or NaN)
+    best, top = -1, -np.inf
+    for i in range(n):
+        value = out[i] if visible[i] and i != shut else -np.inf
+        if value != value:
+            best, top = i, value
+            break
+        if best < 0 or value > top:
+            best, top = i, value
+    if top == -np.inf:
+        return -1
+    if current >= 0 and visible[current] and current != shut and out[current] == top:
+        return current
     return best

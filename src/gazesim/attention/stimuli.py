@@ -302,6 +302,19 @@ class TopDown:
                 raise ValueError(f"top_down.task_indices: {i} is out of range for {n} stimuli")
 
     @classmethod
+    def trusted(
+        cls, gaze_index: int | None = None, named_index: int | None = None, task_indices: tuple[int, ...] = ()
+    ) -> TopDown:
+        """Cues from indices the caller guarantees are ints >= 0 (or None), without the
+        constructor's checks: for a task loop that builds its cues every tick. Whether they
+        are in range is still checked by :meth:`AttentionSystem.step`."""
+        self = object.__new__(cls)
+        self.__dict__.update(
+            gaze_index=gaze_index, target_colour=None, named_index=named_index, task_indices=task_indices
+        )
+        return self
+
+    @classmethod
     def from_ids(
         cls,
         stimuli: Stimuli,

@@ -35,9 +35,9 @@ import numpy as np
 from scipy.special import expit
 
 from gazesim.attention.config import AttentionConfig
-from gazesim.attention.features import F0, F1, MAX_COLOUR_DISTANCE, _colour_contrast, _motion_contrast
+from gazesim.attention.features import F0, F1, MAX_COLOUR_DISTANCE, _colour_contrast, _contrast_drive, _motion_contrast
 from gazesim.attention.inhibition import ObjectIOR, _peak
-from gazesim.attention.selection import select
+from gazesim.attention.selection import _saliency_winner, select
 from gazesim.attention.stimuli import Stimuli, StimulusKind, TopDown
 
 __all__ = ["AttentionSystem", "Fixation"]
@@ -117,7 +117,7 @@ class AttentionSystem:
         w = self.weights
         self._w = (w.colour, w.motion, w.skin * F0, w.skin * F1, w.gaze, w.target_colour, w.verbal, w.task)
         self._scale = c.speed_scale_m_s
-        self._w_arrays: tuple[np.ndarray | float, ...] = tuple(np.array(x) for x in self._w[:4])  # 0-d
+        self._w_bottom_up = np.array(self._w[:4])  # colour, motion, skin off and on a visible hand
         self._hold, self._a, self._peak = c.hold_time_s, c.rise_shape, _peak(c.rise_shape)
         self._ea = math.exp(-c.rise_shape)
         self._half, self._gain = c.inhibition_half_life_s, c.inhibition_gain
@@ -170,14 +170,9 @@ class AttentionSystem:
                 inh[released] = 0.0
         focus = self._index.get(self._focus, -1) if self._focus is not None else -1
         inh, seen, shunted_now = self._charge(focus, inh, drive, dt)
-        s = (drive - (seen if self._gain == 1.0 else self._gain * seen)) if self._gain else drive
-        expit(s, out=s)
-        eligible = stimuli.visible
-        if shunted_now and self._gain:  # shut down: it cannot win this tick, whatever its drive
-            s[focus] = 0.0
-            eligible = eligible.copy()
-            eligible[focus] = False
-        winner = select(s, eligible, focus, self._rng)
+        s, winner = self._saliency_winner(
+            drive, seen, stimuli.visible, focus if shunted_now and self._gain else -1, focus
+        )
         new = inh * 2.0 ** (-dt / self._half) if dt > 0.0 else inh.copy()
         if shunted_now and winner != focus:
             new[focus] = inh[focus]  # shunted within this tick: it starts decaying from V_SA
@@ -225,14 +220,17 @@ class AttentionSystem:
         """sum_j w_j V_j of eq. 4 for every stimulus (the inhibition comes later)."""
         wg, wt, wv, wk = self._w[4:]
         vis = stimuli.visible
-        colour = _colour_contrast(stimuli.colours, stimuli.context_colours, vis)
-        motion = _motion_contrast(stimuli.velocities, vis, self._scale)
-        hands = (stimuli.kinds == _HAND) & vis
-        # for float64 units 0-d weights give the same products, without a Python float's promotion
-        wc, wm, ws0, ws1 = self._w_arrays if colour.dtype is _F64 and motion.dtype is _F64 else self._w[:4]
-        drive = colour * wc
-        drive += motion * wm
-        drive += np.where(hands, ws1, ws0)
+        colours, context, velocities = stimuli.colours, stimuli.context_colours, stimuli.velocities
+        if colours.dtype is _F64 and context.dtype is _F64 and velocities.dtype is _F64:
+            drive = np.empty(len(vis))
+            _contrast_drive(colours, context, velocities, stimuli.kinds, vis, self._scale, self._w_bottom_up, drive)
+        else:  # other float dtypes: numpy's arithmetic in their precision
+            colour = _colour_contrast(colours, context, vis)
+            motion = _motion_contrast(velocities, vis, self._scale)
+            hands = (stimuli.kinds == _HAND) & vis
+            drive = colour * self._w[0]
+            drive += motion * self._w[1]
+            drive += np.where(hands, self._w[3], self._w[2])
         if top_down is None:
             return drive
         top_down.check(len(stimuli))
@@ -264,6 +262,23 @@ class AttentionSystem:
         seen = inh.copy()  # inh itself is left as it is (it may be last tick's read-only V_I)
         seen[focus] = 0.0
         return inh, seen, False
+
+    def _saliency_winner(
+        self, drive: np.ndarray, seen: np.ndarray, visible: np.ndarray, shut: int, focus: int
+    ) -> tuple[np.ndarray, int]:
+        """V_SA of every stimulus (eq. 4) and the winner (eq. 5, -1: none); ``shut`` (-1:
+        none) is shut down: it reads 0 and cannot win this tick, whatever its drive."""
+        if self._rng is None and drive.dtype is _F64 and seen.dtype is _F64:
+            s = np.empty(len(drive))
+            return s, _saliency_winner(drive, seen, float(self._gain), visible, shut, focus, s)
+        s = (drive - (seen if self._gain == 1.0 else self._gain * seen)) if self._gain else drive
+        expit(s, out=s)
+        eligible = visible
+        if shut >= 0:
+            s[shut] = 0.0
+            eligible = eligible.copy()
+            eligible[shut] = False
+        return s, select(s, eligible, focus, self._rng)
 
     def _win(self, held: bool, inhibition: float, v: float, dt: float) -> float:
         """Eq. 6 for the winner (see :func:`inhibition_rise`): its new V_I; advances the clock."""

@@ -50,7 +50,8 @@ class AgentState:
 def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | None:
     if len(positions) == 0:
         return None
-    distances = np.linalg.norm(positions - point, axis=1)
+    offsets = positions - point
+    distances = np.sqrt(np.add.reduce(offsets * offsets, axis=1))  # np.linalg.norm(offsets, axis=1)
     best = int(np.argmin(distances))
     return best if distances[best] <= radius else None
 
@@ -76,7 +77,7 @@ def top_down(
             named = ids.index(obj)
             break
     cue = (state.cue,) if state.cue is not None else ()
-    return TopDown(gaze_index=gaze_index, named_index=named, task_indices=cue)
+    return TopDown.trusted(gaze_index, named, cue)
 
 
 def gaze_sample(fix: Fixation, stimuli: Stimuli) -> GazeSample:
