@@ -102,3 +102,27 @@ def test_the_eye_sees_past_its_own_chest_to_a_near_cup(sighted_world: World) -> 
         out = world.perceive("demonstrator", include_own_hands=True)
         seen.append(bool(out["visible"][out["ids"].index("cup1")]))
     assert all(seen)
+
+
+def test_a_percept_keeps_its_values_after_the_next_call() -> None:
+    """The analytic sight writes each call's percepts into arrays of that call: a later
+    call, of any agents, leaves an earlier percept as it was."""
+    world = World(WorldConfig(sight="analytic"))
+    try:
+        requests = [("demonstrator", False), ("imitator", True)]
+        first = world.perceive_many(requests)
+        kept = [{k: np.copy(v) for k, v in p.items() if k != "ids"} for p in first]
+        world.humanoid("demonstrator").reach("right", world.position("cup1"))
+        for _ in range(12):
+            world.step_physics()
+        world.perceive_many(requests)
+        world.perceive_many(requests[::-1])
+        for percept, copy in zip(first, kept, strict=True):
+            for key, value in copy.items():
+                np.testing.assert_array_equal(percept[key], value, err_msg=key)
+        for (name, own), percept in zip(requests, world.perceive_many(requests), strict=True):
+            alone = world.perceive(name, include_own_hands=own)
+            np.testing.assert_array_equal(percept["positions"], alone["positions"])
+            np.testing.assert_array_equal(percept["visible"], alone["visible"])
+    finally:
+        world.close()

@@ -10,7 +10,8 @@ instead of pybullet's, each agent seeing through its own body but not its hands.
 
 A tick reads every pose once (one ``getLinkStates`` per robot, two calls per free object),
 then one :mod:`gazesim.world.raycast` call places the shapes, computes the stimuli's
-kinematics and casts every agent's rays; more agents add rays and stimuli, not calls.
+kinematics, casts every agent's rays and writes each agent's percept arrays; more agents add
+rays and stimuli, not calls.
 """
 
 from __future__ import annotations
@@ -47,8 +48,8 @@ _SIN_RING = np.sin(np.arange(perception.CONTEXT_POINTS) * (2.0 * np.pi / percept
 
 
 class _Plan(NamedTuple):
-    """The fixed arrays of one list of (agent, own hands) requests, and the buffers its
-    kernel call writes."""
+    """The fixed arrays of one list of (agent, own hands) requests, and the scratch buffers
+    its kernel call writes (the union's kinematics and the occluders the rays meet)."""
 
     banks: np.ndarray
     rows: np.ndarray
@@ -59,7 +60,6 @@ class _Plan(NamedTuple):
     slots: np.ndarray
     positions: np.ndarray
     velocities: np.ndarray
-    visible: np.ndarray
     occluders: np.ndarray
 
 
@@ -116,11 +116,6 @@ class AnalyticSight:
             elif not fixed and uid not in fixed_uids and uid not in free:
                 free.append(uid)
         fixed = sorted({u for u, k in zip(sh.frame_uid.tolist(), sh.frame_link.tolist()) if k < 0 and u not in free})
-        self._fixed = [
-            part
-            for uid in fixed
-            for part in (*p.getBasePositionAndOrientation(uid, physicsClientId=c), (0.0, 0.0, 0.0))
-        ]
         self._free = tuple(free)
         self._links = tuple((uid, tuple(sorted(ks))) for uid, ks in links.items())
         row: dict[tuple[int, int], int] = {(uid, -1): k for k, uid in enumerate(fixed)}
@@ -131,6 +126,12 @@ class AnalyticSight:
                 row[(uid, k)] = at
                 at += 1
         self._n_rows = at
+        # the state array of :meth:`_read`, its fixed rows filled: position, orientation, no velocity
+        self._n_fixed = len(fixed)
+        self._fixed_rows = np.zeros((at, 10))
+        for k, uid in enumerate(fixed):
+            pos, orn = p.getBasePositionAndOrientation(uid, physicsClientId=c)
+            self._fixed_rows[k, :7] = (*pos, *orn)
         self._frame_rows = np.array([row[(u, k)] for u, k in zip(sh.frame_uid.tolist(), sh.frame_link.tolist())])
         # the union's kinematics sources and geometry
         source, offset, radius, half, targets = [], [], [], [], []
@@ -194,22 +195,24 @@ class AnalyticSight:
         return bank
 
     def _read(self) -> np.ndarray:
-        """This instant's pose rows: centre of mass (3), quaternion (4) and linear velocity (3)."""
+        """This instant's pose rows: centre of mass (3), quaternion (4) and linear velocity (3)
+        (the fixed bodies' rows as read when the sight was built, then the others')."""
         c = self.world.client_id
-        rows = list(self._fixed)
-        add = rows.append
+        parts: list[tuple[float, ...]] = []
+        extend, add = parts.extend, parts.append
         base, velocity, states = p.getBasePositionAndOrientation, p.getBaseVelocity, p.getLinkStates
         for uid in self._free:
-            pos, q = base(uid, physicsClientId=c)
-            add(pos)
-            add(q)
+            extend(base(uid, physicsClientId=c))
             add(velocity(uid, physicsClientId=c)[0])
         for uid, links in self._links:
             for st in states(uid, links, computeLinkVelocity=1, physicsClientId=c):
                 add(st[0])
                 add(st[1])
                 add(st[6])
-        return np.fromiter(chain.from_iterable(rows), float, 10 * self._n_rows).reshape(self._n_rows, 10)
+        state = self._fixed_rows.copy()
+        moving = self._n_rows - self._n_fixed
+        state[self._n_fixed :] = np.fromiter(chain.from_iterable(parts), float, 10 * moving).reshape(moving, 10)
+        return state
 
     def _plan(self, requests: tuple[tuple[str, bool], ...]) -> _Plan:
         """The fixed arrays of one list of requests (built on first use)."""
@@ -230,7 +233,6 @@ class AnalyticSight:
                 slots=np.array([self._slot[name] for name, _ in requests], dtype=np.int64),
                 positions=np.zeros((n, 3)),
                 velocities=np.zeros((n, 3)),
-                visible=np.zeros((n_agents, n), dtype=bool),
                 occluders=np.full((n_agents, n, perception.OCCLUSION_SAMPLES), -1, dtype=np.int64),
             )
         return plan
@@ -259,11 +261,51 @@ class AnalyticSight:
         return np.where(met, self._prim_uid[hit], -1), np.where(met, self._prim_link[hit], -1), fraction
 
     def perceive_many(self, requests: list[tuple[str, bool]]) -> list[dict[str, Any]]:
-        """The percept of each (agent name, own hands) at this instant, in order."""
+        """The percept of each (agent name, own hands) at this instant, in order.
+
+        The kernel writes every agent's rows into fresh arrays of this call, so the
+        percepts' arrays are views of them, shared with no later call."""
         plan = self._plan(tuple(requests))
+        n_agents, n = len(requests), len(self.ids)
+        visible = np.empty((n_agents, n), dtype=bool)
+        positions, velocities = np.empty((n_agents, n, 3)), np.empty((n_agents, n, 3))
+        context = np.empty((n_agents, n, perception.CONTEXT_POINTS, 3))
+        self._cast_percepts(plan, visible, positions, velocities, context)
+        welds = self.world.welds
+        out = []
+        for a, key in enumerate(requests):
+            s = self._sets[key]
+            k = len(s.ids)
+            seen = visible[a, :k]
+            if welds.welds:
+                self._see_contents(s.ids, seen, plan.occluders[a])
+            out.append(
+                {
+                    "ids": s.ids,
+                    "kinds": s.kinds.copy(),
+                    "positions": positions[a, :k],
+                    "velocities": velocities[a, :k],
+                    "colours": s.colours.copy(),
+                    "context_colours": context[a, :k],
+                    "sizes": s.sizes.copy(),
+                    "visible": seen,
+                }
+            )
+        return out
+
+    def _see_contents(self, ids: tuple[str, ...], seen: np.ndarray, occluders: np.ndarray) -> None:
+        """A cup holding welded cups is seen when a ray meets its contents (updates ``seen``)."""
+        for j, inside in self.world.welds.contents(ids):
+            if not seen[j]:
+                held = set(inside.tolist())
+                seen[j] = any(u in held for u in occluders[j].tolist())
+
+    def _cast_percepts(
+        self, plan: _Plan, visible: np.ndarray, positions: np.ndarray, velocities: np.ndarray, context: np.ndarray
+    ) -> None:
+        """One :func:`raycast.perceive` call for the requests of ``plan``: every agent's
+        visibility, positions, velocities and context colours into the arrays given."""
         sh = self.shapes
-        # the kernel writes every entry these hold for the requests (the copies below are the percepts)
-        positions, velocities, visible, occluders = plan.positions, plan.velocities, plan.visible, plan.occluders
         raycast.perceive(
             self._read(),
             self._frame_rows,
@@ -274,8 +316,8 @@ class AnalyticSight:
             sh.frame_radius,
             self._source,
             self._offset,
-            positions,
-            velocities,
+            plan.positions,
+            plan.velocities,
             plan.eye_rows,
             plan.eye_offset,
             plan.cos_half,
@@ -308,31 +350,8 @@ class AnalyticSight:
             _COS_RING,
             _SIN_RING,
             visible,
-            occluders,
+            plan.occluders,
+            positions,
+            velocities,
+            context,
         )
-        welds = self.world.welds
-        out = []
-        for a, key in enumerate(requests):
-            s = self._sets[key]
-            k = len(s.ids)
-            seen = visible[a, :k].copy()
-            if welds.welds:
-                # a cup holding welded cups is seen when a ray meets its contents
-                for j, inside in welds.contents(s.ids):
-                    if not seen[j]:
-                        held = set(inside.tolist())
-                        seen[j] = any(u in held for u in occluders[a, j].tolist())
-            r = self._agent_rows[key]
-            out.append(
-                {
-                    "ids": s.ids,
-                    "kinds": s.kinds.copy(),
-                    "positions": positions[r],
-                    "velocities": velocities[r],
-                    "colours": s.colours.copy(),
-                    "context_colours": self._memory[plan.banks[a], :k].copy(),
-                    "sizes": s.sizes.copy(),
-                    "visible": seen,
-                }
-            )
-        return out

@@ -406,13 +406,18 @@ def perceive(
     sin_ring: np.ndarray,
     visible: np.ndarray,
     occluders: np.ndarray,
+    seen_positions: np.ndarray,
+    seen_velocities: np.ndarray,
+    seen_context: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
     """Every agent's percept of one instant (see :mod:`gazesim.world.analytic_sight`).
 
     ``state`` holds the pose rows (centre of mass, quaternion, linear velocity); the
     primitives are placed from the rows ``frame_rows`` of their frames, the stimuli's
-    ``positions`` and ``velocities`` and the eyes from theirs. Writes ``positions``,
-    ``velocities``, ``visible``, ``occluders`` and the context memory."""
+    ``positions`` and ``velocities`` (of the union) and the eyes from theirs. Writes
+    ``positions``, ``velocities``, ``visible``, ``occluders`` and the context memory, and
+    each agent's own rows of them: ``seen_positions[a, j]``, ``seen_velocities[a, j]`` and
+    ``seen_context[a, j]`` for its stimulus j (the union's row ``rows[a, j]``)."""
     com = np.ascontiguousarray(state[:, :3])
     quat = np.ascontiguousarray(state[:, 3:7])
     velocity = np.ascontiguousarray(state[:, 7:])
@@ -518,3 +523,14 @@ def perceive(
             memory_eye[bank, j, 0], memory_eye[bank, j, 1], memory_eye[bank, j, 2] = ex, ey, ez
             memory_at[bank, j, 0], memory_at[bank, j, 1], memory_at[bank, j, 2] = px, py, pz
         memory_calls[bank] += 1
+    # every agent's rows, once all are cast (two requests of one bank read its final memory)
+    for a in range(eye_pos.shape[0]):
+        bank = banks[a]
+        for j in range(counts[a]):
+            u = rows[a, j]
+            for i in range(3):
+                seen_positions[a, j, i] = positions[u, i]
+                seen_velocities[a, j, i] = velocities[u, i]
+            for m in range(n_ring):
+                for i in range(3):
+                    seen_context[a, j, m, i] = memory[bank, j, m, i]
