@@ -579,16 +579,9 @@ def test_object_features_are_colour_and_scaled_size():
     assert np.array_equal(object_features(np.array([1.0, 0.5, 0.0]), 0.3), [1.0, 0.5, 0.0, 1.0])  # clipped
 
 
-# a bug found -----------------------------------------------------------------------------------
+# one hand unknown (never seen, or forgotten after MEMORY_S): the other still grasps --------------
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="HandEventDetector.update takes np.min over both hands' distances; a hand never seen (or "
-    "forgotten after MEMORY_S) has NaN position, np.min propagates NaN, so a grasp by the other, seen "
-    "hand is never detected (np.nanmin / np.fmin.reduce would ignore the unknown hand)",
-    raises=AssertionError,
-)
 def test_a_grasp_is_detected_while_the_other_hand_is_unknown():
     demo = Demo()
     demo.step([CUP1], CUP2, look="cup1")
@@ -597,12 +590,6 @@ def test_a_grasp_is_detected_while_the_other_hand_is_unknown():
     assert [(s.acting, s.target) for s in watch(demo).segments] == [("cup1", "cup2")]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the same np.min over both hands in the join check: with one hand unknown a cup lifted with "
-    "the grasped one does not join the carry",
-    raises=AssertionError,
-)
 def test_a_cup_joins_the_carry_while_the_other_hand_is_unknown():
     detector = HandEventDetector([LEFT, RIGHT], list(CUPS))
     positions = HOME.copy()

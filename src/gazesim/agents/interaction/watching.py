@@ -133,7 +133,9 @@ class HandEventDetector:
         if not self.carried:
             seen_fast = fast & visible.astype(bool)
             moving = [
-                i for i in self.object_indices if seen_fast[i] and np.min(row_norms(hands - positions[i])) < NEAR_HAND
+                i
+                for i in self.object_indices
+                if seen_fast[i] and np.fmin.reduce(row_norms(hands - positions[i])) < NEAR_HAND
             ]
             if moving:
                 self.carried, self.resting_since, self.grasp_t = moving, None, t
@@ -145,7 +147,7 @@ class HandEventDetector:
         self.highest = np.fmax(self.highest, positions[:, 2])
         now_moving = [i for i in self.object_indices if fast[i] and i not in self.carried]
         for i in now_moving:  # a structure lifted with the grasped cup joins the carry
-            if t - self.grasp_t <= JOIN_S and np.min(row_norms(hands - positions[i])) < NEAR_HAND:
+            if t - self.grasp_t <= JOIN_S and np.fmin.reduce(row_norms(hands - positions[i])) < NEAR_HAND:
                 self.carried.append(i)
         if self.carried and all(self._resting(i, speed, positions, visible, sizes) for i in self.carried):
             self.resting_since = t if self.resting_since is None else self.resting_since
