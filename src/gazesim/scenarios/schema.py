@@ -121,6 +121,19 @@ class AgentSpec(_Strict):
         description="scripted demonstrator: how long before its hand is due at a movement's goal "
         "its gaze cue moves there (Land et al. 1999: about 0.5 s)",
     )
+    gaze_estimate: Literal["oracle", "head"] = Field(
+        default="oracle",
+        description="how an agent with gaze_signal reads its partner's gaze: 'oracle', the partner's "
+        "attention winner (the paper's read of the simulation); 'head', the partner's eye direction "
+        "while its head is in view, with gaze_noise_deg of noise, followed to the first surface",
+    )
+    gaze_noise_deg: float = Field(
+        default=3.0,
+        ge=0.0,
+        le=45.0,
+        description="gaze_estimate 'head': standard deviation of the perceived gaze direction, "
+        "degrees per axis (people judge another's gaze to a few degrees)",
+    )
     link_share: float = Field(
         default=0.5,
         ge=0.0,

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any
 
@@ -53,6 +53,11 @@ class GazeSample:
 NO_GAZE = GazeSample("none", "none", 0.0, (math.nan, math.nan, math.nan))
 
 
+PERCEPTION_BRANCH = 1 << 20
+"""The spawn key of the perception streams' branch of an episode's SeedSequence (far from the
+children ``spawn`` gives the layout, attention and policy streams)."""
+
+
 @dataclass(frozen=True)
 class EpisodeStreams:
     """The random streams of one episode, spawned from its seed (Gymnasium's habit: one
@@ -60,13 +65,15 @@ class EpisodeStreams:
     another's stream).
 
     ``layout`` is the task's (how the episode starts); ``attention[a]`` and ``policy[a]`` are
-    agent ``a``'s attention system's and policy's.
+    agent ``a``'s attention system's and policy's; ``perception[a]`` its perception noise's
+    (a branch of its own, so that the other streams are those of a world without it).
     """
 
     seed: int
     layout: np.random.Generator
     attention: Mapping[str, np.random.Generator]
     policy: Mapping[str, np.random.Generator]
+    perception: Mapping[str, np.random.Generator] = field(default_factory=dict)
 
     @classmethod
     def spawn(cls, seed: int, agents: Sequence[str]) -> EpisodeStreams:
@@ -76,6 +83,10 @@ class EpisodeStreams:
             layout=np.random.default_rng(layout),
             attention={a: np.random.default_rng(children[2 * i]) for i, a in enumerate(agents)},
             policy={a: np.random.default_rng(children[2 * i + 1]) for i, a in enumerate(agents)},
+            perception={
+                a: np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(PERCEPTION_BRANCH, i)))
+                for i, a in enumerate(agents)
+            },
         )
 
 

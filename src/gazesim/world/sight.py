@@ -133,6 +133,18 @@ class Sight:
         frame = perception.KinematicsFrame(self.world.client_id, {uid: tuple(sorted(ks)) for uid, ks in wanted.items()})
         return [self._perceive_rays(name, own, frame) for name, own in requests]
 
+    def first_hit(self, looker: str, start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
+        """Where the ray from ``start`` to ``end`` first meets the scene (None: nothing), seen
+        past ``looker``'s own torso, head and arms, through the world's ``sight``."""
+        start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+        if self.world.config.sight == "analytic":
+            slot = self.world.humanoid(looker).body_filter.slot
+            uid, _link, fraction = self.analytic.cast(start[None], end[None], looker=slot)
+            return None if uid[0] < 0 else start + float(fraction[0]) * (end - start)
+        mask = self._see_past_own_body(self.world.humanoid(looker))
+        uids, _links, where = perception.cast(self.world.client_id, start, end[None], mask)
+        return None if uids[0] < 0 or where is None else where[0].copy()
+
     def perceive(
         self, agent_name: str, own_hands: bool, frame: perception.KinematicsFrame | None = None
     ) -> dict[str, Any]:

@@ -337,6 +337,12 @@ class World:
         its own context memory."""
         return self._sight.perceive_many(list(requests), sight)
 
+    def first_hit(self, looker: str, start: np.ndarray, end: np.ndarray) -> np.ndarray | None:
+        """Where the ray from ``start`` to ``end`` first meets the scene (None: nothing),
+        passing through ``looker``'s own torso, head and arms as its eye rays do; through the
+        world's ``sight`` (analytic geometry or pybullet's rays)."""
+        return self._sight.first_hit(looker, start, end)
+
     def camera_image(self, agent_name: str, width: int = 64, height: int = 64) -> tuple[np.ndarray, np.ndarray]:
         """RGB (H, W, 3) uint8 and segmentation (H, W) int32 (body uids) from an agent's eye."""
         if self.wheeled_robot is not None and agent_name == self.wheeled_robot.name:

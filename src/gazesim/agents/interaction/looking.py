@@ -35,6 +35,10 @@ class AgentState:
     partner: str | None
     gaze_signal: bool
     own_hands: bool = False
+    gaze_estimate: str = "oracle"
+    gaze_noise_deg: float = 3.0
+    gaze_rng: np.random.Generator | None = None
+    partner_point: np.ndarray | None = None
     status: Any = MotorStatus.DONE
     percept: dict[str, np.ndarray] = field(default_factory=dict)
     fixation: Fixation | None = None
@@ -59,18 +63,19 @@ def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | N
 def top_down(
     name: str,
     state: AgentState,
-    partner_fixation: Fixation | None,
+    partner_point: np.ndarray | None,
     ids: tuple[str, ...],
     positions: np.ndarray,
     utterances: list[tuple[float, str, str]],
     t: float,
 ) -> TopDown:
-    """The agent's top-down cues this tick: the partner's (previous tick's) gaze point when the
-    condition gives it, an object named in the last :data:`UTTERANCE_CUE_S` by someone else,
-    and its own task cue."""
+    """The agent's top-down cues this tick: the stimulus nearest the point the partner looks at
+    (``partner_point``: its previous tick's gaze, or what the agent reads from its head; see
+    :mod:`.gaze_reading`) when the condition gives it, an object named in the last
+    :data:`UTTERANCE_CUE_S` by someone else, and its own task cue."""
     gaze_index = None
-    if state.gaze_signal and partner_fixation is not None and partner_fixation.index >= 0:
-        gaze_index = _nearest(positions, np.asarray(partner_fixation.point), GAZE_MATCH_RADIUS)
+    if state.gaze_signal and partner_point is not None:
+        gaze_index = _nearest(positions, partner_point, GAZE_MATCH_RADIUS)
     named = None
     for said_t, who, obj in reversed(utterances):
         if who != name and t - said_t <= UTTERANCE_CUE_S and obj in ids:

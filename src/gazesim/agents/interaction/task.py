@@ -16,6 +16,7 @@ import numpy as np
 from gymnasium import spaces
 
 from gazesim.agents.interaction import results
+from gazesim.agents.interaction.gaze_reading import read_partner_gaze
 from gazesim.agents.interaction.looking import AgentState, gaze_sample, top_down
 from gazesim.agents.interaction.program import (
     TaskProgram,
@@ -108,6 +109,8 @@ class InteractionTask(Task):
                 partner=partner,
                 gaze_signal=spec.gaze_signal and partner is not None,
                 own_hands=own_hands,
+                gaze_estimate=spec.gaze_estimate,
+                gaze_noise_deg=spec.gaze_noise_deg,
             )
         self._scene_layout = {o: world.position(o).copy() for o in self.objects}
         self._base_layout = dict(self._scene_layout)
@@ -146,6 +149,7 @@ class InteractionTask(Task):
             state.status = MotorStatus.DONE
             state.new_events, state.actions, state.failed_grasps = [], [], 0
             state.place_target, state.seen_events = None, 0
+            state.gaze_rng, state.partner_point = streams.perception[name], None
         self.program.reset(world)
         self.rest_eyes = {name: world.humanoid(name).eye_pose()[0].copy() for name in self.agents}
         self.current_part = Part.DEMONSTRATION
@@ -316,8 +320,8 @@ class InteractionTask(Task):
         for (name, state), percept in zip(self.agents.items(), percepts, strict=True):
             state.percept = percept
             stimuli = Stimuli.trusted(**{k: percept[k] for k in Stimuli.FIELDS})
-            partner = self.agents[state.partner].fixation if state.gaze_signal and state.partner is not None else None
-            cues = top_down(name, state, partner, stimuli.ids, stimuli.positions, self.utterances, t)
+            state.partner_point = self._partner_gaze(world, state, stimuli)
+            cues = top_down(name, state, state.partner_point, stimuli.ids, stimuli.positions, self.utterances, t)
             fix = state.attention.step(stimuli, t, top_down=cues)
             fixations[name] = fix
             if fix.index >= 0:
@@ -326,6 +330,20 @@ class InteractionTask(Task):
         for name, fix in fixations.items():  # partners read the previous tick's gaze
             self.agents[name].fixation = fix
         return samples
+
+    def _partner_gaze(self, world: Any, state: AgentState, stimuli: Stimuli) -> np.ndarray | None:
+        """The point the agent takes its partner to look at (None: no cue): the partner's
+        previous attention winner (``gaze_estimate: oracle``), or its eye direction read
+        while its head is in view (``head``; :func:`.gaze_reading.read_partner_gaze`)."""
+        if not state.gaze_signal or state.partner is None:
+            return None
+        if state.gaze_estimate == "head":
+            assert state.gaze_rng is not None
+            head = stimuli.ids.index(state.partner)
+            visible = bool(stimuli.visible[head])
+            return read_partner_gaze(world, state.partner, visible, state.gaze_noise_deg, state.gaze_rng)
+        fix = self.agents[state.partner].fixation
+        return fix.point if fix is not None and fix.index >= 0 else None
 
     # what agents receive --------------------------------------------------------------------
 
@@ -336,7 +354,10 @@ class InteractionTask(Task):
         fix = state.fixation
         partner_gaze = np.zeros(3, np.float32)
         available = 0
-        if state.gaze_signal and state.partner is not None:
+        if state.gaze_estimate == "head":  # what it read from the partner's head this tick
+            if state.partner_point is not None:
+                partner_gaze, available = np.asarray(state.partner_point, np.float32), 1
+        elif state.gaze_signal and state.partner is not None:
             partner_fix = self.agents[state.partner].fixation
             if partner_fix is not None and partner_fix.index >= 0:
                 partner_gaze = np.asarray(partner_fix.point, np.float32)

@@ -1,0 +1,73 @@
+"""Reading the partner's gaze from its head, instead of being told its attention's winner.
+
+In the attention-framework paper (n.d.) the partner's gaze is a top-down unit set to 1 at the
+referred location (eq. 4), read from the simulation; ``gaze_estimate: oracle`` keeps that: the
+partner's previous attention winner, as an exact point, whether or not its head is in view.
+``gaze_estimate: head`` is what an observer can have instead: while the partner's head is
+visible to it, the direction the partner's eye points (its head's forward axis, which lags
+its attention as the neck turns), perceived with angular noise, followed into the scene to the
+first surface it meets; that point is the referred location. Nothing is filtered: each tick's
+reading stands alone.
+
+People judge the direction of another's gaze to a few degrees: the just-noticeable deviation
+of a looker's gaze from the observer's face is about 1–3° at 1–2 m (Gibson & Pick 1963;
+Cline 1967), and judgements of where a face looks on a table in front of it scatter by a few
+degrees more (triadic gaze; Symons, Lee, Cedrone & Nishimura 2004). The default noise,
+σ = 3° about each of two axes across the line of sight, stands for that.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+__all__ = ["GAZE_NOISE_DEG", "REACH_M", "perturbed_direction", "read_partner_gaze"]
+
+GAZE_NOISE_DEG = 3.0
+"""Default standard deviation of the perceived gaze direction, degrees per axis."""
+
+REACH_M = 3.0
+"""How far along the perceived gaze a referred location is looked for, metres."""
+
+
+def _across(direction: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Two unit vectors perpendicular to ``direction`` and to each other."""
+    helper = np.array([0.0, 0.0, 1.0]) if abs(direction[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    u = np.cross(direction, helper)
+    u /= np.linalg.norm(u)
+    return u, np.cross(direction, u)
+
+
+def perturbed_direction(direction: np.ndarray, sigma_rad: float, rng: np.random.Generator) -> np.ndarray:
+    """``direction`` (a unit vector) turned by two independent normal angles of standard
+    deviation ``sigma_rad``, about two axes across it: the perceived direction of a gaze.
+
+    The turn is exact for each angle (``cos a · d + sin a · u``, then the same about ``v``), so
+    the angle between the true and the perceived direction is distributed as the norm of two
+    normal angles (a Rayleigh distribution of scale ``sigma_rad``) for small ``sigma_rad``.
+    Two numbers are drawn from ``rng`` whatever ``sigma_rad`` is, so the stream does not
+    depend on the noise level.
+    """
+    d = np.asarray(direction, dtype=float)
+    d = d / np.linalg.norm(d)
+    a, b = rng.normal(0.0, 1.0, 2) * sigma_rad
+    u, v = _across(d)
+    d = math.cos(a) * d + math.sin(a) * u
+    d = math.cos(b) * d + math.sin(b) * v
+    return d / np.linalg.norm(d)
+
+
+def read_partner_gaze(
+    world: Any, partner: str, head_visible: bool, sigma_deg: float, rng: np.random.Generator
+) -> np.ndarray | None:
+    """Where the observer sees ``partner`` look: the first surface along its eye's forward
+    axis, perceived with ``sigma_deg`` of angular noise; None when its head is out of view or
+    the gaze meets nothing within :data:`REACH_M`. The noise is drawn only while the head is
+    in view."""
+    if not head_visible:
+        return None
+    eye, forward = world.humanoid(partner).eye_pose()
+    seen = perturbed_direction(forward, math.radians(sigma_deg), rng)
+    return world.first_hit(partner, eye, eye + REACH_M * seen)

@@ -1,0 +1,69 @@
+"""Reading the partner's gaze from its head (``gaze_estimate: head``): the perceived direction's
+noise, and the referred location where that direction meets the scene."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from gazesim import env as gazesim_env
+from gazesim.agents.interaction.gaze_reading import REACH_M, perturbed_direction, read_partner_gaze
+
+unit_vectors = st.tuples(*(st.floats(-1, 1) for _ in range(3))).filter(lambda v: np.linalg.norm(v) > 0.1)
+
+
+@given(unit_vectors, st.floats(0.0, 0.3), st.integers(0, 2**32 - 1))
+def test_a_perceived_direction_is_a_unit_vector_near_the_true_one(v, sigma, seed):
+    d = np.asarray(v) / np.linalg.norm(v)
+    seen = perturbed_direction(d, sigma, np.random.default_rng(seed))
+    assert np.linalg.norm(seen) == pytest.approx(1.0)
+    a, b = np.random.default_rng(seed).normal(0.0, 1.0, 2) * sigma
+    # two exact turns of a and b about perpendicular axes: cos(angle) = cos a cos b
+    assert float(seen @ d) == pytest.approx(math.cos(a) * math.cos(b), abs=1e-9)
+
+
+def test_no_noise_is_the_true_direction_and_draws_as_many_numbers():
+    rng = np.random.default_rng(0)
+    d = np.array([0.6, 0.0, -0.8])
+    assert np.allclose(perturbed_direction(d, 0.0, rng), d)
+    assert rng.normal() == np.random.default_rng(0).normal(size=3)[2]  # two drawn, whatever the noise
+
+
+def test_the_angular_error_is_rayleigh_with_the_given_sigma():
+    rng = np.random.default_rng(1)
+    d = np.array([0.877, 0.0, -0.479])
+    d /= np.linalg.norm(d)
+    sigma = math.radians(3.0)
+    angles = np.array([math.acos(min(1.0, float(perturbed_direction(d, sigma, rng) @ d))) for _ in range(4000)])
+    assert angles.mean() == pytest.approx(sigma * math.sqrt(math.pi / 2), rel=0.04)  # Rayleigh mean
+    assert np.median(angles) == pytest.approx(sigma * math.sqrt(2 * math.log(2)), rel=0.05)
+
+
+@pytest.mark.parametrize("sight", ["analytic", "rays"])
+def test_the_referred_location_is_where_the_partners_eye_points(sight):
+    env = gazesim_env.parallel_env("cup-seriation", condition="gaze", seed=0, world={"sight": sight})
+    env.reset(seed=0)
+    world = env.world
+    head = world.humanoid("demonstrator")
+    eye, forward = head.eye_pose()
+    cup = world.position("cup3")
+    head.look_at(cup)
+    for _ in range(20):
+        world.step_physics()
+    eye, forward = head.eye_pose()
+    exact = read_partner_gaze(world, "demonstrator", True, 0.0, np.random.default_rng(0))
+    assert exact is not None
+    assert np.linalg.norm(np.cross(exact - eye, forward)) < 1e-6  # on the eye's forward axis
+    assert np.linalg.norm(exact[:2] - cup[:2]) < 0.045  # in cup3 (radius 0.042), which it looks at
+    noisy = [read_partner_gaze(world, "demonstrator", True, 3.0, np.random.default_rng(s)) for s in range(30)]
+    spread = np.array([np.linalg.norm(p - exact) for p in noisy if p is not None])
+    distance = float(np.linalg.norm(exact - eye))
+    assert 0.3 * distance * math.radians(3.0) < np.median(spread) < 3 * distance * math.radians(3.0)
+    assert read_partner_gaze(world, "demonstrator", False, 3.0, np.random.default_rng(0)) is None  # head unseen
+    away = world.first_hit("demonstrator", eye, eye + REACH_M * np.array([0.0, 0.0, 1.0]))
+    assert away is None  # looking at the sky meets nothing
+    env.close()
