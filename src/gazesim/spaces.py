@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from gymnasium import spaces
@@ -251,11 +251,18 @@ def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
             f"agent {agent!r}: an action must be a mapping of {list(space.spaces)}, got {type(raw).__name__}"
         )
     subspaces = space.spaces
-    plan = _plan(space)
+    ranges, boxes = _plan(space)
     for key, value in raw.items():
-        fast = plan.get(key)
-        if fast is not None and fast(value):
-            continue  # the common cases, checked without building arrays
+        # the common cases, checked without building arrays: an integer inside its range
+        # (the test inline, as the most keys are discrete), a float array inside a small box
+        bounds = ranges.get(key)
+        if bounds is not None:
+            if type(value) in _INTEGERS and bounds[0] <= value < bounds[1]:
+                continue
+        else:
+            fits = boxes.get(key)
+            if fits is not None and fits(value):
+                continue
         sub = subspaces.get(key)
         if sub is None:
             raise ActionError(f"agent {agent!r}: unknown action key {key!r} (keys: {list(subspaces)})")
@@ -264,33 +271,34 @@ def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
             raise ActionError(f"agent {agent!r}: action {key!r}={_show(value)} {problem} (space {sub})")
 
 
-_PLANS: dict[int, tuple[spaces.Dict, dict[str, Any]]] = {}
+class _Plan(NamedTuple):
+    """The quick tests of a Dict space's keys: the ``[start, end)`` of each Discrete, and a
+    test of each small Box."""
+
+    ranges: dict[str, tuple[int, int]]
+    boxes: dict[str, Callable[[Any], bool]]
 
 
-def _plan(space: spaces.Dict) -> dict[str, Any]:
+_PLANS: dict[int, tuple[spaces.Dict, _Plan]] = {}
+
+
+def _plan(space: spaces.Dict) -> _Plan:
     """Per key of a Dict space, a test that accepts the values that plainly fit (an integer
     inside a Discrete, a float array inside a small Box); anything it does not accept goes
     to :func:`_misfit`. Made once per space (kept by the space's identity)."""
     known = _PLANS.get(id(space))
     if known is not None and known[0] is space:
         return known[1]
-    plan: dict[str, Any] = {}
+    plan = _Plan({}, {})
     for key, sub in space.spaces.items():
         if type(sub) is spaces.Discrete:
-            plan[key] = _discrete_test(int(sub.start), int(sub.start) + int(sub.n))
+            plan.ranges[key] = (int(sub.start), int(sub.start) + int(sub.n))
         elif type(sub) is spaces.Box and sub.shape is not None and len(sub.shape) == 1 and sub.shape[0] <= 8:
-            plan[key] = _box_test(sub.shape, sub.low.astype(float).tolist(), sub.high.astype(float).tolist())
+            plan.boxes[key] = _box_test(sub.shape, sub.low.astype(float).tolist(), sub.high.astype(float).tolist())
     if len(_PLANS) > 256:
         _PLANS.clear()
     _PLANS[id(space)] = (space, plan)
     return plan
-
-
-def _discrete_test(low: int, end: int):
-    def fits(value: Any) -> bool:
-        return type(value) in _INTEGERS and low <= value < end
-
-    return fits
 
 
 def _box_test(shape: tuple[int, ...], low: list[float], high: list[float]):

@@ -212,21 +212,23 @@ class Humanoid:
         """Centre of a hand, world frame."""
         return self.link_position(self.hand_link[hand])
 
-    def hand_positions(self) -> np.ndarray:
+    def hand_positions(self, dtype: type[np.floating] = np.float64) -> np.ndarray:
         """Centres of the left and right hand, world frame, (2, 3): :meth:`hand_position` of
-        both, read in one ``getLinkStates`` call."""
+        both, read in one ``getLinkStates`` call, as ``dtype`` (a float32 array holds the
+        float64 values rounded, as ``astype`` rounds them)."""
         states = p.getLinkStates(
             self.uid,
             (self.hand_link["left"], self.hand_link["right"]),
             computeForwardKinematics=True,
             physicsClientId=self._client,
         )
-        return np.array([states[0][4], states[1][4]])
+        return np.array([states[0][4], states[1][4]], dtype)
 
-    def joint_state(self) -> np.ndarray:
-        """Angles then velocities of the 10 revolute joints (neck, left arm, right arm)."""
+    def joint_state(self, dtype: type[np.floating] = np.float64) -> np.ndarray:
+        """Angles then velocities of the 10 revolute joints (neck, left arm, right arm), as
+        ``dtype`` (a float32 array holds the float64 values rounded, as ``astype`` rounds them)."""
         states = p.getJointStates(self.uid, self.revolute, physicsClientId=self._client)
-        return np.array([s[0] for s in states] + [s[1] for s in states])
+        return np.array([s[0] for s in states] + [s[1] for s in states], dtype)
 
     def holding(self, hand: Hand) -> str | None:
         """Id of the object held in ``hand``, or None."""

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from gazesim.scenarios.schema import TaskStep
-from gazesim.spaces import AgentAction, AgentSpaces, Command, MotorSchema, Part, encode_action
+from gazesim.spaces import AgentAction, AgentSpaces, Command, MotorSchema, Part, encode_action, noop_action
 
 __all__ = ["Command", "DemonstratorPolicy", "PlanExecutor", "action", "nearer_hand", "plan_step"]
 
@@ -31,7 +31,12 @@ def action(
     finish: bool = False,
     table_half: tuple[float, float] = (1.0, 1.0),
 ) -> dict[str, Any]:
-    """Encode a command, a look cue and an utterance as the env's action mapping."""
+    """Encode a command, a look cue and an utterance as the env's action mapping (an idle
+    action without cue or utterance is :func:`~gazesim.spaces.noop_action`, ``finish`` set)."""
+    if (command is None or command is _IDLE) and look is None and say is None:
+        idle = noop_action()
+        idle["finish"] = int(finish)
+        return idle
     return encode_action(spaces, AgentAction(command or _IDLE, look, say, finish), table_half=table_half)
 
 

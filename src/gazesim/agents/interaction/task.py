@@ -156,6 +156,7 @@ class InteractionTask(Task):
         self.utterances: list[tuple[float, str, str]] = []
         self.demonstration: dict[str, Any] = {}
         self.layouts: dict[str, dict[str, np.ndarray]] = {"start": dict(self._start_layout)}
+        self._phase: str | None = None
 
     def _vary_layout(self, world: Any, rng: np.random.Generator) -> None:
         """The episode's own layout and step order: the cups in a shuffled order of their
@@ -199,6 +200,7 @@ class InteractionTask(Task):
         return decode_action(self.agents[agent].spaces, action, table_half=self.table_half)
 
     def before_step(self, world: Any, actions: Mapping[str, AgentAction], t: float) -> None:
+        self._phase = None
         for name, action in actions.items():
             self._apply(name, action, t)
         for state in self.agents.values():
@@ -250,6 +252,7 @@ class InteractionTask(Task):
                 state.place_target = None
 
     def after_step(self, world: Any, t: float) -> None:
+        self._phase = None
         timing = self.scenario.timing
         elapsed = t - self.part_started
         if self.current_part is Part.DEMONSTRATION:
@@ -299,6 +302,16 @@ class InteractionTask(Task):
         return int(self.current_part)
 
     def phase(self) -> str:
+        """The episode's phase label (see :meth:`_phase_now`), made once per control tick: it
+        changes only inside ``initialize_episode``, ``before_step`` and ``after_step``, which
+        drop the one made before them."""
+        if self._phase is None:
+            self._phase = self._phase_now()
+        return self._phase
+
+    def _phase_now(self) -> str:
+        """``"settle"``, the task program's label of the demonstration's step and schema, or
+        ``"imitation: "`` and the reproducing imitator's schema and target."""
         if self.current_part is Part.DEMONSTRATION:
             return self.program.phase(self.agents[self.demonstrator].motor.current[0].name.lower())
         if self.current_part is Part.SETTLING:
@@ -334,14 +347,13 @@ class InteractionTask(Task):
         p = state.percept
         humanoid = world.humanoid(agent)
         fix = state.fixation
-        partner_gaze = np.zeros(3, np.float32)
-        available = 0
-        if state.gaze_signal and state.partner is not None:
-            partner_fix = self.agents[state.partner].fixation
-            if partner_fix is not None and partner_fix.index >= 0:
-                partner_gaze = np.asarray(partner_fix.point, np.float32)
-                available = 1
-        saliency = np.clip(fix.saliencies, 0.0, 1.0) if fix is not None else np.zeros(len(p["ids"]))
+        partner_gaze, available = self._partner_gaze(state)
+        if fix is not None:
+            # the array's own clip: the ufunc np.clip calls, without its dispatch
+            saliency = fix.saliencies.clip(0.0, 1.0).astype(np.float32)
+            fixation = int(fix.index + 1)
+        else:
+            saliency, fixation = np.zeros(len(p["ids"]), np.float32), 0
         return {
             "positions": p["positions"].astype(np.float32),
             "velocities": p["velocities"].astype(np.float32),
@@ -350,15 +362,24 @@ class InteractionTask(Task):
             "sizes": p["sizes"].astype(np.float32),
             "kinds": p["kinds"].astype(np.int64),
             "visible": p["visible"].astype(np.int8),
-            "saliency": saliency.astype(np.float32),
-            "fixation": int(fix.index + 1) if fix is not None else 0,
-            "joints": humanoid.joint_state().astype(np.float32),
-            "hands": humanoid.hand_positions().astype(np.float32),
+            "saliency": saliency,
+            "fixation": fixation,
+            "joints": humanoid.joint_state(np.float32),
+            "hands": humanoid.hand_positions(np.float32),
             "partner_gaze": partner_gaze,
             "partner_gaze_available": available,
             "part": int(self.current_part),
             "task_step": min(self.program.index, len(self.program.steps)),
         }
+
+    def _partner_gaze(self, state: AgentState) -> tuple[np.ndarray, int]:
+        """The partner's fixated point and 1 where the condition gives it and the partner
+        fixates something, else zeros and 0."""
+        if state.gaze_signal and state.partner is not None:
+            partner_fix = self.agents[state.partner].fixation
+            if partner_fix is not None and partner_fix.index >= 0:
+                return np.asarray(partner_fix.point, np.float32), 1
+        return np.zeros(3, np.float32), 0
 
     def reward(self, agent: str) -> float:
         """Joint attention: an imitator earns one control period for every tick of the
