@@ -34,6 +34,7 @@ __all__ = [
     "check_action",
     "decode_action",
     "encode_action",
+    "encode_command",
     "noop_action",
 ]
 
@@ -183,8 +184,23 @@ def encode_action(
     A table point is divided by the table's half extents; a push or hit direction is scaled so
     that its larger component is ±1.
     """
-    action = action or AgentAction()
-    command = action.command
+    action = action or _NO_ACTION
+    return encode_command(
+        spaces_, action.command, look=action.look, say=action.say, finish=action.finish, table_half=table_half
+    )
+
+
+def encode_command(
+    spaces_: AgentSpaces,
+    command: Command,
+    *,
+    look: str | None = None,
+    say: str | None = None,
+    finish: bool = False,
+    table_half: tuple[float, float],
+) -> dict[str, Any]:
+    """:func:`encode_action` of ``AgentAction(command, look, say, finish)``, from its parts
+    (for a policy that makes a mapping every tick and has no use for the action itself)."""
     point = np.zeros(2, np.float32)
     if command.point is not None and command.schema in _STRIKES:
         direction = np.asarray(command.point, dtype=float)
@@ -194,25 +210,42 @@ def encode_action(
         point = np.clip(np.asarray(command.point) / np.asarray(table_half), -1, 1).astype(np.float32)
     stimuli, objects = spaces_.stimuli, spaces_.objects
     return {
-        "look": stimuli.index(action.look) + 1 if action.look in stimuli else 0,
+        "look": stimuli.index(look) + 1 if look in stimuli else 0,
         "schema": SCHEMAS.index(command.schema),
         "target": objects.index(command.target) + 1 if command.target else 0,
         "hand": HANDS.index(command.hand),
         "point": point,
-        "say": objects.index(action.say) + 1 if action.say else 0,
-        "finish": int(action.finish),
+        "say": objects.index(say) + 1 if say else 0,
+        "finish": int(finish),
     }
+
+
+_NO_ACTION = AgentAction()  # actions are frozen: one instance stands for every missing one
 
 
 def decode_action(spaces_: AgentSpaces, raw: Mapping[str, Any], *, table_half: tuple[float, float]) -> AgentAction:
     """Read a checked action mapping (see :func:`check_action`) as an :class:`AgentAction`.
 
     ``point`` becomes a direction for PUSH and HIT, a table point (metres) for a TRANSPORT or
-    PLACE_INTO without a target object, and is dropped otherwise.
+    PLACE_INTO without a target object, and is dropped otherwise. An action without a point
+    is a function of its six integers alone: it is made once per agent's spaces and shared
+    (actions are frozen).
     """
     get = raw.get
-    schema = SCHEMAS[int(get("schema", 0))]
-    target_index = int(get("target", 0))
+    key = (
+        int(get("schema", 0)),
+        int(get("target", 0)),
+        int(get("hand", 1)),
+        int(get("look", 0)),
+        int(get("say", 0)),
+        int(get("finish", 0)),
+    )
+    known = _decoded(spaces_)
+    action = known.get(key)
+    if action is not None:
+        return action
+    schema_index, target_index, hand_index, look, said, finish = key
+    schema = SCHEMAS[schema_index]
     target = spaces_.objects[target_index - 1] if target_index > 0 else None
     point: tuple[float, float] | None = None
     if schema in _STRIKES:
@@ -221,13 +254,31 @@ def decode_action(spaces_: AgentSpaces, raw: Mapping[str, Any], *, table_half: t
     elif target is None and schema in (MotorSchema.TRANSPORT, MotorSchema.PLACE_INTO):
         unit = get("point", _NO_POINT)
         point = (float(unit[0]) * table_half[0], float(unit[1]) * table_half[1])
-    look, said = int(get("look", 0)), int(get("say", 0))
-    return AgentAction(
-        command=Command(schema, target, HANDS[int(get("hand", 1))], point),
+    action = AgentAction(
+        command=Command(schema, target, HANDS[hand_index], point),
         look=spaces_.stimuli[look - 1] if look > 0 else None,
         say=spaces_.objects[said - 1] if said > 0 else None,
-        finish=bool(int(get("finish", 0))),
+        finish=bool(finish),
     )
+    if point is None:
+        if len(known) >= _MAX_DECODED:
+            known.clear()
+        known[key] = action
+    return action
+
+
+_MAX_DECODED = 4096  # pointless actions kept per agent's spaces (a random policy meets many)
+_DECODED: dict[int, tuple[AgentSpaces, dict[tuple[int, ...], AgentAction]]] = {}
+
+
+def _decoded(spaces_: AgentSpaces) -> dict[tuple[int, ...], AgentAction]:
+    """The actions without a point decoded so far for ``spaces_`` (kept by its identity)."""
+    entry = _DECODED.get(id(spaces_))
+    if entry is None or entry[0] is not spaces_:
+        if len(_DECODED) > 256:
+            _DECODED.clear()
+        entry = _DECODED[id(spaces_)] = (spaces_, {})
+    return entry[1]
 
 
 _NO_POINT = (0.0, 0.0)  # noop_action's point

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from gazesim.scenarios.schema import TaskStep
-from gazesim.spaces import AgentAction, AgentSpaces, Command, MotorSchema, Part, encode_action, noop_action
+from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, encode_command, noop_action
 
 __all__ = ["Command", "DemonstratorPolicy", "PlanExecutor", "action", "nearer_hand", "plan_step"]
 
@@ -37,7 +37,7 @@ def action(
         idle = noop_action()
         idle["finish"] = int(finish)
         return idle
-    return encode_action(spaces, AgentAction(command or _IDLE, look, say, finish), table_half=table_half)
+    return encode_command(spaces, command or _IDLE, look=look, say=say, finish=finish, table_half=table_half)
 
 
 _IDLE = Command()  # commands are frozen: one instance serves every idle action
