@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from gymnasium import spaces
@@ -34,6 +34,7 @@ __all__ = [
     "check_action",
     "decode_action",
     "encode_action",
+    "encode_command",
     "noop_action",
 ]
 
@@ -183,8 +184,23 @@ def encode_action(
     A table point is divided by the table's half extents; a push or hit direction is scaled so
     that its larger component is ±1.
     """
-    action = action or AgentAction()
-    command = action.command
+    action = action or _NO_ACTION
+    return encode_command(
+        spaces_, action.command, look=action.look, say=action.say, finish=action.finish, table_half=table_half
+    )
+
+
+def encode_command(
+    spaces_: AgentSpaces,
+    command: Command,
+    *,
+    look: str | None = None,
+    say: str | None = None,
+    finish: bool = False,
+    table_half: tuple[float, float],
+) -> dict[str, Any]:
+    """:func:`encode_action` of ``AgentAction(command, look, say, finish)``, from its parts
+    (for a policy that makes a mapping every tick and has no use for the action itself)."""
     point = np.zeros(2, np.float32)
     if command.point is not None and command.schema in _STRIKES:
         direction = np.asarray(command.point, dtype=float)
@@ -194,25 +210,42 @@ def encode_action(
         point = np.clip(np.asarray(command.point) / np.asarray(table_half), -1, 1).astype(np.float32)
     stimuli, objects = spaces_.stimuli, spaces_.objects
     return {
-        "look": stimuli.index(action.look) + 1 if action.look in stimuli else 0,
+        "look": stimuli.index(look) + 1 if look in stimuli else 0,
         "schema": SCHEMAS.index(command.schema),
         "target": objects.index(command.target) + 1 if command.target else 0,
         "hand": HANDS.index(command.hand),
         "point": point,
-        "say": objects.index(action.say) + 1 if action.say else 0,
-        "finish": int(action.finish),
+        "say": objects.index(say) + 1 if say else 0,
+        "finish": int(finish),
     }
+
+
+_NO_ACTION = AgentAction()  # actions are frozen: one instance stands for every missing one
 
 
 def decode_action(spaces_: AgentSpaces, raw: Mapping[str, Any], *, table_half: tuple[float, float]) -> AgentAction:
     """Read a checked action mapping (see :func:`check_action`) as an :class:`AgentAction`.
 
     ``point`` becomes a direction for PUSH and HIT, a table point (metres) for a TRANSPORT or
-    PLACE_INTO without a target object, and is dropped otherwise.
+    PLACE_INTO without a target object, and is dropped otherwise. An action without a point
+    is a function of its six integers alone: it is made once per agent's spaces and shared
+    (actions are frozen).
     """
     get = raw.get
-    schema = SCHEMAS[int(get("schema", 0))]
-    target_index = int(get("target", 0))
+    key = (
+        int(get("schema", 0)),
+        int(get("target", 0)),
+        int(get("hand", 1)),
+        int(get("look", 0)),
+        int(get("say", 0)),
+        int(get("finish", 0)),
+    )
+    known = _decoded(spaces_)
+    action = known.get(key)
+    if action is not None:
+        return action
+    schema_index, target_index, hand_index, look, said, finish = key
+    schema = SCHEMAS[schema_index]
     target = spaces_.objects[target_index - 1] if target_index > 0 else None
     point: tuple[float, float] | None = None
     if schema in _STRIKES:
@@ -221,13 +254,31 @@ def decode_action(spaces_: AgentSpaces, raw: Mapping[str, Any], *, table_half: t
     elif target is None and schema in (MotorSchema.TRANSPORT, MotorSchema.PLACE_INTO):
         unit = get("point", _NO_POINT)
         point = (float(unit[0]) * table_half[0], float(unit[1]) * table_half[1])
-    look, said = int(get("look", 0)), int(get("say", 0))
-    return AgentAction(
-        command=Command(schema, target, HANDS[int(get("hand", 1))], point),
+    action = AgentAction(
+        command=Command(schema, target, HANDS[hand_index], point),
         look=spaces_.stimuli[look - 1] if look > 0 else None,
         say=spaces_.objects[said - 1] if said > 0 else None,
-        finish=bool(int(get("finish", 0))),
+        finish=bool(finish),
     )
+    if point is None:
+        if len(known) >= _MAX_DECODED:
+            known.clear()
+        known[key] = action
+    return action
+
+
+_MAX_DECODED = 4096  # pointless actions kept per agent's spaces (a random policy meets many)
+_DECODED: dict[int, tuple[AgentSpaces, dict[tuple[int, ...], AgentAction]]] = {}
+
+
+def _decoded(spaces_: AgentSpaces) -> dict[tuple[int, ...], AgentAction]:
+    """The actions without a point decoded so far for ``spaces_`` (kept by its identity)."""
+    entry = _DECODED.get(id(spaces_))
+    if entry is None or entry[0] is not spaces_:
+        if len(_DECODED) > 256:
+            _DECODED.clear()
+        entry = _DECODED[id(spaces_)] = (spaces_, {})
+    return entry[1]
 
 
 _NO_POINT = (0.0, 0.0)  # noop_action's point
@@ -251,11 +302,18 @@ def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
             f"agent {agent!r}: an action must be a mapping of {list(space.spaces)}, got {type(raw).__name__}"
         )
     subspaces = space.spaces
-    plan = _plan(space)
+    ranges, boxes = _plan(space)
     for key, value in raw.items():
-        fast = plan.get(key)
-        if fast is not None and fast(value):
-            continue  # the common cases, checked without building arrays
+        # the common cases, checked without building arrays: an integer inside its range
+        # (the test inline, as the most keys are discrete), a float array inside a small box
+        bounds = ranges.get(key)
+        if bounds is not None:
+            if type(value) in _INTEGERS and bounds[0] <= value < bounds[1]:
+                continue
+        else:
+            fits = boxes.get(key)
+            if fits is not None and fits(value):
+                continue
         sub = subspaces.get(key)
         if sub is None:
             raise ActionError(f"agent {agent!r}: unknown action key {key!r} (keys: {list(subspaces)})")
@@ -264,33 +322,34 @@ def check_action(agent: str, space: spaces.Space, raw: Any) -> None:
             raise ActionError(f"agent {agent!r}: action {key!r}={_show(value)} {problem} (space {sub})")
 
 
-_PLANS: dict[int, tuple[spaces.Dict, dict[str, Any]]] = {}
+class _Plan(NamedTuple):
+    """The quick tests of a Dict space's keys: the ``[start, end)`` of each Discrete, and a
+    test of each small Box."""
+
+    ranges: dict[str, tuple[int, int]]
+    boxes: dict[str, Callable[[Any], bool]]
 
 
-def _plan(space: spaces.Dict) -> dict[str, Any]:
+_PLANS: dict[int, tuple[spaces.Dict, _Plan]] = {}
+
+
+def _plan(space: spaces.Dict) -> _Plan:
     """Per key of a Dict space, a test that accepts the values that plainly fit (an integer
     inside a Discrete, a float array inside a small Box); anything it does not accept goes
     to :func:`_misfit`. Made once per space (kept by the space's identity)."""
     known = _PLANS.get(id(space))
     if known is not None and known[0] is space:
         return known[1]
-    plan: dict[str, Any] = {}
+    plan = _Plan({}, {})
     for key, sub in space.spaces.items():
         if type(sub) is spaces.Discrete:
-            plan[key] = _discrete_test(int(sub.start), int(sub.start) + int(sub.n))
+            plan.ranges[key] = (int(sub.start), int(sub.start) + int(sub.n))
         elif type(sub) is spaces.Box and sub.shape is not None and len(sub.shape) == 1 and sub.shape[0] <= 8:
-            plan[key] = _box_test(sub.shape, sub.low.astype(float).tolist(), sub.high.astype(float).tolist())
+            plan.boxes[key] = _box_test(sub.shape, sub.low.astype(float).tolist(), sub.high.astype(float).tolist())
     if len(_PLANS) > 256:
         _PLANS.clear()
     _PLANS[id(space)] = (space, plan)
     return plan
-
-
-def _discrete_test(low: int, end: int):
-    def fits(value: Any) -> bool:
-        return type(value) in _INTEGERS and low <= value < end
-
-    return fits
 
 
 def _box_test(shape: tuple[int, ...], low: list[float], high: list[float]):

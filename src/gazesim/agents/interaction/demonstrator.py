@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from gazesim.scenarios.schema import TaskStep
-from gazesim.spaces import AgentAction, AgentSpaces, Command, MotorSchema, Part, encode_action
+from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, encode_command, noop_action
 
 __all__ = ["Command", "DemonstratorPolicy", "PlanExecutor", "action", "nearer_hand", "plan_step"]
 
@@ -31,8 +31,13 @@ def action(
     finish: bool = False,
     table_half: tuple[float, float] = (1.0, 1.0),
 ) -> dict[str, Any]:
-    """Encode a command, a look cue and an utterance as the env's action mapping."""
-    return encode_action(spaces, AgentAction(command or _IDLE, look, say, finish), table_half=table_half)
+    """Encode a command, a look cue and an utterance as the env's action mapping (an idle
+    action without cue or utterance is :func:`~gazesim.spaces.noop_action`, ``finish`` set)."""
+    if (command is None or command is _IDLE) and look is None and say is None:
+        idle = noop_action()
+        idle["finish"] = int(finish)
+        return idle
+    return encode_command(spaces, command or _IDLE, look=look, say=say, finish=finish, table_half=table_half)
 
 
 _IDLE = Command()  # commands are frozen: one instance serves every idle action
