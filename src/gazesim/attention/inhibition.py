@@ -255,9 +255,12 @@ class ObjectIOR:
         return out
 
 
+_F64 = np.dtype(np.float64)
+
+
 def _row(value) -> list[float]:
     """A recorded colour or position, (3,) float64 values as Python floats."""
-    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (3,):
+    if type(value) is np.ndarray and value.dtype is _F64 and value.shape == (3,):
         return value.tolist()
     return np.asarray(value, dtype=np.float64).reshape(3).tolist()
 

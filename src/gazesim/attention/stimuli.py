@@ -174,19 +174,20 @@ class Stimuli:
         checks of the constructor cost about as much as the attention step itself. The arrays
         are made read-only and must not be changed by the caller afterwards.
         """
+        for value in (kinds, positions, velocities, colours, context_colours, sizes, visible):
+            value.setflags(write=False)
         self = object.__new__(cls)
-        set_ = object.__setattr__
-        set_(self, "ids", ids)
-        for name, value in (
-            ("kinds", kinds),
-            ("positions", positions),
-            ("velocities", velocities),
-            ("colours", colours),
-            ("context_colours", context_colours),
-            ("sizes", sizes),
-            ("visible", visible),
-        ):
-            set_(self, name, _readonly(value))
+        # the frozen dataclass's fields, less its per-field object.__setattr__
+        self.__dict__.update(
+            ids=ids,
+            kinds=kinds,
+            positions=positions,
+            velocities=velocities,
+            colours=colours,
+            context_colours=context_colours,
+            sizes=sizes,
+            visible=visible,
+        )
         return self
 
     @classmethod

@@ -201,11 +201,13 @@ class AnalyticSight:
         parts: list[tuple[float, ...]] = []
         extend, add = parts.extend, parts.append
         base, velocity, states = p.getBasePositionAndOrientation, p.getBaseVelocity, p.getLinkStates
+        # positional arguments (bodyUniqueId, ..., physicsClientId, in pybullet's own order)
+        # are parsed faster than keywords; computeLinkVelocity=1, computeForwardKinematics=0
         for uid in self._free:
-            extend(base(uid, physicsClientId=c))
-            add(velocity(uid, physicsClientId=c)[0])
+            extend(base(uid, c))
+            add(velocity(uid, c)[0])
         for uid, links in self._links:
-            for st in states(uid, links, computeLinkVelocity=1, physicsClientId=c):
+            for st in states(uid, links, 1, 0, c):
                 add(st[0])
                 add(st[1])
                 add(st[6])

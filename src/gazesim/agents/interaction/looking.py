@@ -52,7 +52,7 @@ def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | N
         return None
     offsets = positions - point
     distances = np.sqrt(np.add.reduce(offsets * offsets, axis=1))  # np.linalg.norm(offsets, axis=1)
-    best = int(np.argmin(distances))
+    best = int(distances.argmin())
     return best if distances[best] <= radius else None
 
 
