@@ -6,7 +6,7 @@ The attention model of the attention-framework paper (n.d.) (section 3) with the
 Banjanovic-Mehmedovic et al.'s (2012) CMUcam colour tracking (``track_colour``) for the ball-approach robot; and the
 image pipeline of Natale et al. (2007) for camera-based robots (:mod:`gazesim.attention.image`: log-polar retina,
 opponent channels, edges, watershed proto-objects, blob saliency, blob IOR). numpy
-and scipy, with numba compiling the attention step's bottom-up units; imports nothing else from gazesim. See ``docs/attention.md``.
+and scipy, with numba compiling the attention step's bottom-up units, its winner and its IOR check; imports nothing else from gazesim. See ``docs/attention.md``.
 """
 
 from gazesim.attention import image

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -172,6 +173,10 @@ class ObjectIOR:
     decaying eq. 6 memory: with seven stimuli and five records, releasing those too would let
     the oldest record always out-compete the least salient object, which then would never be
     visited (against behaviours 3 and 4 of docs/attention.md, "Behaviours the model must show").
+
+    The records are kept in one preallocated (capacity, 6) array, and the per-tick check of
+    :meth:`released` is compiled (:func:`_ior_status`), deciding exactly as numpy's
+    ``d @ d > tol`` would.
     """
 
     def __init__(self, capacity: int = 5, *, colour_tolerance: float = 0.05, move_tolerance_m: float = 0.1) -> None:
@@ -196,32 +201,35 @@ class ObjectIOR:
     @property
     def colours(self) -> np.ndarray:
         """(len, 3) the colour recorded for each listed stimulus, oldest first (a copy)."""
-        return np.array(self._colours, dtype=np.float64).reshape(-1, 3)
+        return self._records[: len(self._ids), :3].copy()
 
     @property
     def positions(self) -> np.ndarray:
         """(len, 3) the position recorded for each listed stimulus, oldest first (a copy)."""
-        return np.array(self._positions, dtype=np.float64).reshape(-1, 3)
+        return self._records[: len(self._ids), 3:].copy()
 
     def clear(self) -> None:
         """Forget every record."""
         self._ids: list[str] = []
-        self._colours: list[list[float]] = []  # rows as Python floats: cheap to compare per tick
-        self._positions: list[list[float]] = []
+        # row k: the colour (3) and position (3) recorded for self._ids[k]; rows past the list are unused
+        self._records = np.zeros((self.capacity, 6))
+        self._rows = np.zeros(self.capacity, dtype=np.int64)  # scratch: each record's row in a call's arrays
+        self._status = np.zeros(self.capacity, dtype=np.int8)  # scratch: what the kernel found per record
 
     def record(self, sid: str, colour: np.ndarray, position: np.ndarray) -> None:
         """Note that ``sid`` is fixated now: refresh its record and move it to the newest end."""
         if self.capacity == 0:
             return
         c, p = _row(colour), _row(position)
-        if self._ids and self._ids[-1] == sid:  # the focus held: refresh in place
-            self._colours[-1], self._positions[-1] = c, p
+        n = len(self._ids)
+        if n and self._ids[-1] == sid:  # the focus held: refresh in place
+            _store(self._records, n - 1, c, p)
             return
         keep = [i for i, s in enumerate(self._ids) if s != sid]
         keep = keep[len(keep) - self.capacity + 1 :] if len(keep) >= self.capacity else keep
         self._ids = [self._ids[i] for i in keep] + [sid]
-        self._colours = [self._colours[i] for i in keep] + [c]
-        self._positions = [self._positions[i] for i in keep] + [p]
+        self._records[: len(keep)] = self._records[keep]
+        _store(self._records, len(keep), c, p)
 
     def released(
         self,
@@ -239,48 +247,121 @@ class ObjectIOR:
         nothing) are kept for when they are seen again, and so is ``skip`` (the stimulus
         being fixated, whose record is refreshed at every tick).
         """
-        out, drop = [], []
+        ids = self._ids
+        if not ids:
+            return []
+        rows, status = self._rows, self._status
+        get, n_rows, in_range = index.get, len(visible), True
+        for k, sid in enumerate(ids):
+            i = None if sid == skip else get(sid)
+            if i is None:
+                rows[k] = -1
+            else:
+                in_range = in_range and 0 <= i < n_rows
+                rows[k] = i
         tol_c, tol_p = self.colour_tolerance**2, self.move_tolerance_m**2
-        for k, sid in enumerate(self._ids):
-            i = index.get(sid)
-            if i is None or sid == skip or not visible[i]:
+        if in_range and colours.dtype is _F64 and positions.dtype is _F64 and visible.dtype is _BOOL:
+            flagged = _ior_status(
+                rows, len(ids), self._records, colours, positions, visible, tol_c, tol_p, _MARGIN, status
+            )
+            if not flagged:
+                return []
+        else:  # other dtypes or rows: every seen record is decided by numpy below
+            for k, sid in enumerate(ids):
+                i = get(sid)
+                status[k] = _KEEP if i is None or sid == skip or not visible[i] else _UNDECIDED
+                rows[k] = -1 if i is None else i
+        out, drop = [], []
+        for k in range(len(ids)):
+            s, i = status[k], int(rows[k])
+            if s == _KEEP:
                 continue
-            if _beyond(colours[i], self._colours[k], tol_c) or _beyond(positions[i], self._positions[k], tol_p):
+            if (
+                s == _RELEASE
+                or _beyond(colours[i], self._records[k, :3], tol_c)
+                or _beyond(positions[i], self._records[k, 3:], tol_p)
+            ):
                 out.append(i)
                 drop.append(k)
         if drop:
-            self._ids = [s for k, s in enumerate(self._ids) if k not in drop]
-            self._colours = [r for k, r in enumerate(self._colours) if k not in drop]
-            self._positions = [r for k, r in enumerate(self._positions) if k not in drop]
+            keep = [k for k in range(len(ids)) if k not in drop]
+            self._ids = [ids[k] for k in keep]
+            self._records[: len(keep)] = self._records[keep]
         return out
 
 
 _F64 = np.dtype(np.float64)
+_BOOL = np.dtype(np.bool_)
+_KEEP, _RELEASE, _UNDECIDED = 0, 1, 2  # what :func:`_ior_status` finds for a record
 
 
-def _row(value) -> list[float]:
-    """A recorded colour or position, (3,) float64 values as Python floats."""
+def _row(value) -> np.ndarray:
+    """A recorded colour or position as a (3,) float64 array."""
     if type(value) is np.ndarray and value.dtype is _F64 and value.shape == (3,):
-        return value.tolist()
-    return np.asarray(value, dtype=np.float64).reshape(3).tolist()
+        return value
+    return np.asarray(value, dtype=np.float64).reshape(3)
+
+
+@numba.njit(cache=True, nogil=True)
+def _store(records: np.ndarray, k: int, colour: np.ndarray, position: np.ndarray) -> None:  # pragma: no cover
+    """Row ``k`` of the IOR records: ``colour`` then ``position``."""
+    for j in range(3):
+        records[k, j] = colour[j]
+        records[k, 3 + j] = position[j]
+
+
+@numba.njit(cache=True, nogil=True)
+def _verdict(
+    now: np.ndarray, i: int, records: np.ndarray, k: int, base: int, tol: float, margin: float
+) -> int:  # pragma: no cover - compiled
+    """1 when d @ d > tol for d = now[i] - records[k, base : base + 3], 0 when not, 2 when the
+    sum lies within ``margin`` (relative) of ``tol``."""
+    d0 = now[i, 0] - records[k, base]
+    d1 = now[i, 1] - records[k, base + 1]
+    d2 = now[i, 2] - records[k, base + 2]
+    sq = d0 * d0 + d1 * d1 + d2 * d2
+    if sq > tol * (1.0 + margin):
+        return 1
+    if sq < tol * (1.0 - margin):
+        return 0
+    return 2
+
+
+@numba.njit(cache=True, nogil=True)
+def _ior_status(
+    rows: np.ndarray,
+    n: int,
+    records: np.ndarray,
+    colours: np.ndarray,
+    positions: np.ndarray,
+    visible: np.ndarray,
+    tol_c: float,
+    tol_p: float,
+    margin: float,
+    status: np.ndarray,
+) -> int:  # pragma: no cover - compiled
+    """For each of the ``n`` records, whose stimulus is row ``rows[k]`` (-1: absent or
+    skipped) of ``colours``, ``positions`` and ``visible``: ``_KEEP`` when it is not seen or
+    neither its colour nor its position moved past its tolerance, ``_RELEASE`` when one did,
+    and ``_UNDECIDED`` when a squared distance lies within ``margin`` (relative) of its
+    tolerance, where numpy's summation order must decide (see :func:`_beyond`). Returns
+    how many records are not ``_KEEP``."""
+    flagged = 0
+    for k in range(n):
+        i = rows[k]
+        status[k] = 0
+        if i < 0 or not visible[i]:
+            continue
+        colour = _verdict(colours, i, records, k, 0, tol_c, margin)
+        status[k] = colour if colour == 1 else max(colour, _verdict(positions, i, records, k, 3, tol_p, margin))
+        flagged += status[k] != 0
+    return flagged
 
 
 _MARGIN = 1e-9  # relative; far above the few ulps by which two summation orders can differ
 
 
-def _beyond(now: np.ndarray, recorded: list[float], tol: float) -> bool:
-    """``d @ d > tol`` for d = now - recorded, as numpy computes it.
-
-    The sum of squares in Python floats decides unless it lies within ``_MARGIN`` of ``tol``,
-    where BLAS's summation order (or a fused multiply-add) could tip the comparison; there
-    numpy's own product decides.
-    """
-    a0, a1, a2 = now.tolist()
-    d0, d1, d2 = a0 - recorded[0], a1 - recorded[1], a2 - recorded[2]
-    sq = d0 * d0 + d1 * d1 + d2 * d2
-    if sq > tol * (1.0 + _MARGIN):
-        return True
-    if sq < tol * (1.0 - _MARGIN):
-        return False
-    d = now - np.array(recorded)
+def _beyond(now: np.ndarray, recorded: np.ndarray, tol: float) -> bool:
+    """``d @ d > tol`` for d = now - recorded, as numpy computes it."""
+    d = now - recorded
     return bool(d @ d > tol)
