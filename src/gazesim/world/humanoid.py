@@ -263,18 +263,16 @@ class Humanoid:
         self.gaze_point = pt
         pan, tilt = self.neck_angles_for(pt)
         (pan_lo, tilt_lo), (pan_hi, tilt_hi) = self._neck_bounds
-        for j, q in zip(self.neck_joints, (_clip(pan, pan_lo, pan_hi), _clip(tilt, tilt_lo, tilt_hi)), strict=True):
-            p.setJointMotorControl2(
-                self.uid,
-                j,
-                p.POSITION_CONTROL,
-                targetPosition=q,
-                force=self.cfg.joint_force,
-                positionGain=0.4,
-                velocityGain=1.0,
-                maxVelocity=max_speed,
-                physicsClientId=self._client,
-            )
+        self._neck_targets(_clip(pan, pan_lo, pan_hi), _clip(tilt, tilt_lo, tilt_hi), max_speed)
+
+    def _neck_targets(self, pan: float, tilt: float, max_speed: float) -> None:
+        """The neck motors' position targets (no clipping here)."""
+        uid, force, client = self.uid, self.cfg.joint_force, self._client
+        for j, q in zip(self.neck_joints, (pan, tilt), strict=True):
+            # pybullet's parameters in its own order, positionally (parsed faster than keywords):
+            # targetPosition, targetVelocity (0.0, its default), force, positionGain,
+            # velocityGain, maxVelocity, physicsClientId
+            p.setJointMotorControl2(uid, j, p.POSITION_CONTROL, q, 0.0, force, 0.4, 1.0, max_speed, client)
 
     def neck_angles_for(self, point: np.ndarray) -> tuple[float, float]:
         """(pan, tilt) that point the gaze ray at ``point`` (before the neck's limits)."""
@@ -379,18 +377,7 @@ class Humanoid:
         """Set the neck's targets directly (clipped to its limits); forgets the gaze point."""
         self.gaze_point = None
         angles = np.clip([pan, tilt], *self._neck_limits)
-        for j, q in zip(self.neck_joints, angles, strict=True):
-            p.setJointMotorControl2(
-                self.uid,
-                j,
-                p.POSITION_CONTROL,
-                targetPosition=float(q),
-                force=self.cfg.joint_force,
-                positionGain=0.4,
-                velocityGain=1.0,
-                maxVelocity=max_speed,
-                physicsClientId=self._client,
-            )
+        self._neck_targets(float(angles[0]), float(angles[1]), max_speed)
 
     def _wrist(self, hand: Hand) -> int:
         j = self.wrist_joint[hand]

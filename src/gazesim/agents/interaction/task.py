@@ -315,7 +315,7 @@ class InteractionTask(Task):
         percepts = world.perceive_many([(name, state.own_hands) for name, state in self.agents.items()])
         for (name, state), percept in zip(self.agents.items(), percepts, strict=True):
             state.percept = percept
-            stimuli = Stimuli.trusted(**{k: percept[k] for k in Stimuli.FIELDS})
+            stimuli = Stimuli.trusted(*[percept[k] for k in Stimuli.FIELDS])  # FIELDS: trusted's order
             partner = self.agents[state.partner].fixation if state.gaze_signal and state.partner is not None else None
             cues = top_down(name, state, partner, stimuli.ids, stimuli.positions, self.utterances, t)
             fix = state.attention.step(stimuli, t, top_down=cues)
