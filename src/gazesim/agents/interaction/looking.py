@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+import numba
 import numpy as np
 
 from gazesim.agents.motor import MotorController, MotorStatus
@@ -47,9 +48,32 @@ class AgentState:
     seen_events: int = 0
 
 
+_F64 = np.dtype(np.float64)
+
+
+@numba.njit(cache=True, nogil=True)
+def _nearest_row(positions: np.ndarray, point: np.ndarray) -> tuple[int, float]:  # pragma: no cover - compiled
+    """The row of ``positions`` nearest ``point`` (the first of equals) and its distance, as
+    ``np.argmin(np.sqrt(np.add.reduce((positions - point) ** 2, axis=1)))`` finds them: the
+    three squares summed left to right, as numpy's reduction over an axis of three does; a
+    NaN distance wins (argmin's rule) and is returned as such."""
+    best, best_d = 0, np.inf
+    for i in range(positions.shape[0]):
+        dx, dy, dz = positions[i, 0] - point[0], positions[i, 1] - point[1], positions[i, 2] - point[2]
+        d = np.sqrt(dx * dx + dy * dy + dz * dz)
+        if d != d:
+            return i, d
+        if d < best_d:
+            best, best_d = i, d
+    return best, best_d
+
+
 def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | None:
     if len(positions) == 0:
         return None
+    if positions.dtype is _F64 and point.dtype is _F64 and positions.shape[1:] == (3,) and point.shape == (3,):
+        best, distance = _nearest_row(positions, point)
+        return best if distance <= radius else None
     offsets = positions - point
     distances = np.sqrt(np.add.reduce(offsets * offsets, axis=1))  # np.linalg.norm(offsets, axis=1)
     best = int(distances.argmin())
