@@ -92,3 +92,17 @@ def test_an_index_out_of_the_arrays_still_raises():
     ior.record("a", np.zeros(3), np.zeros(3))
     with pytest.raises(IndexError):
         ior.released({"a": 3}, np.zeros((1, 3)), np.zeros((1, 3)), np.ones(1, bool))
+
+
+@pytest.mark.parametrize("capacity", [1, 2, 5])
+def test_records_follow_the_fifo_of_lists(capacity):
+    rng = np.random.default_rng(capacity)
+    ior, ids, rows = ObjectIOR(capacity), [], []
+    for _ in range(200):
+        sid, colour, position = f"s{int(rng.integers(8))}", rng.random(3), rng.random(3)
+        ior.record(sid, colour, position)
+        keep = [k for k, s in enumerate(ids) if s != sid]
+        keep = keep[len(keep) - capacity + 1 :] if len(keep) >= capacity else keep
+        ids, rows = [ids[k] for k in keep] + [sid], [rows[k] for k in keep] + [np.r_[colour, position]]
+        assert ior.ids == tuple(ids)
+        np.testing.assert_array_equal(np.hstack([ior.colours, ior.positions]), np.array(rows).reshape(-1, 6))

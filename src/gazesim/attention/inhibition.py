@@ -225,11 +225,13 @@ class ObjectIOR:
         if n and self._ids[-1] == sid:  # the focus held: refresh in place
             _store(self._records, n - 1, c, p)
             return
-        keep = [i for i, s in enumerate(self._ids) if s != sid]
-        keep = keep[len(keep) - self.capacity + 1 :] if len(keep) >= self.capacity else keep
-        self._ids = [self._ids[i] for i in keep] + [sid]
-        self._records[: len(keep)] = self._records[keep]
-        _store(self._records, len(keep), c, p)
+        ids = self._ids
+        # the row that leaves: sid's old record, else the oldest when the list is full
+        gone = ids.index(sid) if sid in ids else (0 if n == self.capacity else -1)
+        if gone >= 0:
+            del ids[gone]
+        ids.append(sid)
+        _push(self._records, n, gone, c, p)
 
     def released(
         self,
@@ -325,6 +327,18 @@ def _verdict(
     if sq < tol * (1.0 - margin):
         return 0
     return 2
+
+
+@numba.njit(cache=True, nogil=True)
+def _push(records: np.ndarray, n: int, gone: int, colour: np.ndarray, position: np.ndarray) -> None:  # pragma: no cover
+    """Drop row ``gone`` (-1: none) of the first ``n`` records, moving the later ones up, and
+    store ``colour`` and ``position`` after the rest."""
+    if gone >= 0:
+        for k in range(gone, n - 1):
+            for j in range(6):
+                records[k, j] = records[k + 1, j]
+        n -= 1
+    _store(records, n, colour, position)
 
 
 @numba.njit(cache=True, nogil=True)
