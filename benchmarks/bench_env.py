@@ -15,8 +15,9 @@ a profile of one episode's tick by part (``env_tick_us_<part>``: the engine, per
 attention, motor control, observations, infos and the two policies), the same loop with
 ``sight: rays`` as the peer of the analytic sight, and a whole
 ``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables, each
-against its own physics-only replay (``env_ratio_to_physics_N_imitators``), and the cost of
-one more imitator.
+against its own physics-only replay (``env_ratio_to_physics_N_imitators``), the cost of
+one more imitator (``env_cost_per_extra_imitator``) and the share of it that is its own physics
+and motor control (``env_physics_cost_per_extra_imitator``, the same slope over the replays).
 
 Usage: ``python benchmarks/bench_env.py [--repeats N] [--imitators 1 2 4 8] [--physics-hz HZ]``
 """
@@ -245,7 +246,7 @@ def crowded_rates(counts: list[int], repeats: int) -> None:
     """Real-time factor per number of imitators, each episode against its own physics-only
     replay right after it (median of the pairs), and the cost of one more imitator in ms per
     control tick (the slope of the median tick times)."""
-    per_tick = []
+    per_tick, per_tick_physics = [], []
     for n in counts:
         scenario = crowded(n)
         rates, physics, ratios, ticks_ms = [], [], [], []
@@ -265,9 +266,15 @@ def crowded_rates(counts: list[int], repeats: int) -> None:
             "env rate / physics-only rate (median of pairs)",
         )
         per_tick.append(statistics.median(ticks_ms))
+        per_tick_physics.append(1000 / (scenario.world.control_hz * statistics.median(physics)))
     if len(counts) > 1:
-        slope = float(np.polyfit(np.asarray(counts, float), np.asarray(per_tick), 1)[0])
-        emit("env_cost_per_extra_imitator", slope, "ms per control tick")
+        n = np.asarray(counts, float)
+        emit("env_cost_per_extra_imitator", float(np.polyfit(n, np.asarray(per_tick), 1)[0]), "ms per control tick")
+        emit(
+            "env_physics_cost_per_extra_imitator",
+            float(np.polyfit(n, np.asarray(per_tick_physics), 1)[0]),
+            "ms per control tick (its physics and motor control, from the replays)",
+        )
 
 
 def whole_run() -> tuple[float, float]:
