@@ -22,6 +22,7 @@ import os
 import secrets
 import shutil
 import socket
+import time
 from collections.abc import Callable
 from pathlib import Path
 from types import TracebackType
@@ -101,6 +102,22 @@ def _holder() -> str:
     return json.dumps({"pid": os.getpid(), "host": socket.gethostname()})
 
 
+HOLDER_WAIT_S = 0.5
+"""How long a refused writer waits for the holder's pid to appear in the lock file (the holder
+writes it just after taking the lock)."""
+
+
+def _read_holder(fd: int) -> str:
+    """The lock file's holder record, waiting up to :data:`HOLDER_WAIT_S` for the holder that
+    has just taken the lock to write it."""
+    deadline = time.monotonic() + HOLDER_WAIT_S
+    while True:
+        text = os.pread(fd, 4096, 0).decode("utf-8", "replace")
+        if _describe_holder(text) != "pid unknown" or time.monotonic() >= deadline:
+            return text
+        time.sleep(0.01)
+
+
 def _describe_holder(text: str) -> str:
     try:
         info = json.loads(text)
@@ -131,9 +148,10 @@ class FolderLock:
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError as exc:
-                holder = os.pread(fd, 4096, 0).decode("utf-8", "replace")
+                busy = exc.errno in (errno.EAGAIN, errno.EACCES)
+                holder = _read_holder(fd) if busy else ""
                 os.close(fd)
-                if exc.errno in (errno.EAGAIN, errno.EACCES):
+                if busy:
                     raise FolderBusy(self.folder, _describe_holder(holder)) from None
                 raise
             if self._same_file(fd):  # not a file its last holder removed while we opened it

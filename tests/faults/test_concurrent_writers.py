@@ -3,9 +3,12 @@ holder's pid), and no finished run is destroyed or silently replaced."""
 
 from __future__ import annotations
 
+import fcntl
+import json
 import os
 import re
 import shutil
+import threading
 import time
 
 import pytest
@@ -73,3 +76,18 @@ def test_two_runs_of_one_run_never_lose_the_finished_one(tmp_path, describe_file
     third = gazesim("run", str(describe_file), "-o", str(out), "--no-report", cwd=tmp_path)
     assert third.returncode == 0 and "already holds this run, complete (the same scenario): skipped" in third.stdout
     assert (run / "timeline.parquet").stat().st_ino == stamp
+
+
+def test_a_refusal_waits_for_the_new_holder_to_write_its_pid(tmp_path):
+    """The holder takes the lock, then writes its pid: a writer refused in between still names it."""
+    lock = lock_folder(tmp_path)
+    fd = os.open(lock.lock_path, os.O_RDWR | os.O_CREAT, 0o644)
+    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)  # held, its record not yet written
+    writer = threading.Timer(0.1, lambda: os.pwrite(fd, json.dumps({"pid": 4242, "host": "h"}).encode(), 0))
+    writer.start()
+    try:
+        with pytest.raises(FolderBusy, match="pid 4242 on h"):
+            lock_folder(tmp_path).acquire()
+    finally:
+        writer.join()
+        os.close(fd)
