@@ -1,0 +1,1 @@
+../src/gazesim/agents/interaction/sweeps/gaze-noise.yaml
