@@ -270,15 +270,20 @@ def test_a_release_needs_resting_s_of_rest():
     assert _carry_then([0.0, 0.1, 0.0, 0.0], [0.25, 0.3, 0.35, 0.5]) == [None, None, None, None]
 
 
-@pytest.mark.parametrize(("lag", "joins"), [(0.5, True), (0.5 + DT, False)])
-def test_a_cup_lifted_with_the_grasped_one_joins_within_join_s(lag, joins):
+def _cup2_lifted_by_the_right_hand_cup1_in_it():
+    """A detector, and cup2 moving at the right hand with cup1 nested in it (cup1 still)."""
     detector = HandEventDetector([LEFT, RIGHT], list(CUPS))
     positions = HOME.copy()
     positions[RIGHT] = positions[CUP2]
     positions[CUP1] = positions[CUP2] + [0.0, 0.0, NEST]
     velocities = np.zeros_like(positions)
     velocities[CUP2] = [0.0, 0.5, 0.0]
-    seen = np.ones(len(STIMULI), bool)
+    return detector, positions, velocities, np.ones(len(STIMULI), bool)
+
+
+@pytest.mark.parametrize(("lag", "joins"), [(0.5, True), (0.5 + DT, False)])
+def test_a_cup_lifted_with_the_grasped_one_joins_within_join_s(lag, joins):
+    detector, positions, velocities, seen = _cup2_lifted_by_the_right_hand_cup1_in_it()
     assert detector.update(1.0, positions, velocities, seen, SIZES) == ("grasp", [CUP2])
     velocities[CUP1] = velocities[CUP2]
     assert detector.update(1.0 + lag, positions, velocities, seen, SIZES) is None
@@ -591,13 +596,7 @@ def test_a_grasp_is_detected_while_the_other_hand_is_unknown():
 
 
 def test_a_cup_joins_the_carry_while_the_other_hand_is_unknown():
-    detector = HandEventDetector([LEFT, RIGHT], list(CUPS))
-    positions = HOME.copy()
-    positions[RIGHT] = positions[CUP2]
-    positions[CUP1] = positions[CUP2] + [0.0, 0.0, NEST]
-    velocities = np.zeros_like(positions)
-    velocities[CUP2] = [0.0, 0.5, 0.0]
-    seen = np.ones(len(STIMULI), bool)
+    detector, positions, velocities, seen = _cup2_lifted_by_the_right_hand_cup1_in_it()
     detector.update(1.0, positions, velocities, seen, SIZES)  # grasped while both hands are seen
     positions[LEFT] = np.nan  # then the left hand is forgotten
     velocities[CUP1] = velocities[CUP2]
