@@ -8,16 +8,18 @@ from __future__ import annotations
 
 import functools
 import json
-import signal
 import sys
 from pathlib import Path
-from typing import Annotated, Literal, NoReturn
+from typing import TYPE_CHECKING, Annotated, Literal, NoReturn
 
 import typer
 from rich.console import Console
 from rich.markup import escape
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 from rich.table import Table
+
+if TYPE_CHECKING:
+    from gazesim.interrupts import HeldInterrupts
 
 app = typer.Typer(
     name="gazesim",
@@ -375,11 +377,6 @@ def _verify_runs(folders: list[Path], *, sweep: Path | None = None) -> None:
         )
 
 
-def _terminate_as_interrupt(signum, frame) -> None:
-    """SIGTERM (a scheduler ending the job) stops a sweep as Ctrl-C does: index written first."""
-    raise KeyboardInterrupt
-
-
 @app.command("sweep")
 def sweep_cmd(
     sweep: Annotated[str, typer.Argument(help="a sweep file, a built-in sweep name, or a sweep folder")],
@@ -401,18 +398,23 @@ def sweep_cmd(
     report: Annotated[bool, typer.Option("--report/--no-report", help="write the sweep report at the end")] = True,
 ) -> None:
     """Run a scenario over a grid of settings and seeds; resumable; ends with the sweep report."""
-    previous = signal.signal(signal.SIGTERM, _terminate_as_interrupt)
-    try:
-        _sweep(sweep, backend, workers, address, out, resume, report)
-    except KeyboardInterrupt:  # before the sweep folder was opened: nothing was written
-        _say("interrupted before the sweep started: nothing was written; run the same command again", err=True)
-        raise typer.Exit(code=130) from None
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    from gazesim.interrupts import HeldInterrupts
+
+    # SIGTERM (a scheduler ending the job) stops a sweep as Ctrl-C does; both are held while
+    # the driver imports and opens the folder, and raised once the runs are dispatched
+    with HeldInterrupts() as held:
+        _sweep(sweep, backend, workers, address, out, resume, report, held)
 
 
 def _sweep(
-    sweep: str, backend: str, workers: int | None, address: str | None, out: Path | None, resume: bool, report: bool
+    sweep: str,
+    backend: str,
+    workers: int | None,
+    address: str | None,
+    out: Path | None,
+    resume: bool,
+    report: bool,
+    held: HeldInterrupts,
 ) -> None:
     from rich.progress import MofNCompleteColumn, TimeRemainingColumn
 
@@ -433,6 +435,7 @@ def _sweep(
 
         def start(p) -> None:
             nonlocal task
+            held.release()  # a signal held while starting interrupts the sweep here
             skipped = f" ({p.skipped} complete already)" if p.skipped else ""
             for key, why in p.incomplete.items():
                 bar.console.print(f"rerun {key}: {why}", markup=False, highlight=False)
@@ -467,6 +470,7 @@ def _sweep(
                 err=True,
             )
             raise typer.Exit(code=130) from None
+    held.finish()
     c = result.counts
     rate = 60.0 * result.ran / result.elapsed_s if result.elapsed_s > 0 and result.ran else 0.0
     _say(

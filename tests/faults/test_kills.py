@@ -80,12 +80,32 @@ def test_sigterm_before_the_folder_exists_then_resume_from_the_file(reference, t
     time.sleep(0.6)
     os.kill(driver.pid, signal.SIGTERM)
     _, err = driver.communicate(timeout=60)
-    # 130 once the handler is in; killed by the signal before it is; Python ends a process whose
-    # interrupt reached the top while it was starting up by SIGINT
-    assert driver.returncode in (130, -signal.SIGTERM, -signal.SIGINT) and "Traceback" not in err, err
+    # killed by the signal before the driver holds it; 130 once it does
+    assert driver.returncode in (130, -signal.SIGTERM) and "Traceback" not in err, err
     if not folder.exists():  # nothing to resume from the folder: the message says to start again
         missing = gazesim("sweep", str(folder), "--resume", cwd=tmp_path)
         assert missing.returncode == 2 and "no such sweep folder" in missing.stderr, missing.stderr
     result = run_sweep(ref, folder, workers=2, resume=True)  # --resume from the file starts or continues it
     assert result.complete
     assert timelines(folder) == {k: v for k, v in timelines(reference.folder).items() if k.endswith("-s0")}
+
+
+@pytest.mark.parametrize("delay_s", [0.3, 0.9, 1.5])
+def test_sigterm_while_the_driver_starts_is_never_lost(tmp_path, delay_s):
+    """A signal during the driver's imports is held, not raised inside them (where a library
+    could swallow it and the sweep run on, or turn it into an ImportError), and stops the sweep
+    once its folder is open."""
+    ref = write_sweep(tmp_path, seeds=1)
+    folder = tmp_path / "out"
+    driver = start("sweep", str(ref), "--out", str(folder), "--no-report", cwd=tmp_path)
+    time.sleep(delay_s)
+    os.kill(driver.pid, signal.SIGTERM)
+    _, err = driver.communicate(timeout=60)
+    assert driver.returncode in (130, -signal.SIGTERM) and "Traceback" not in err, err
+    if driver.returncode == 130:
+        said = INTERRUPTED_SHORT.search(err)
+        assert said and int(said[1]) == len(complete_runs(folder)) < 4, err
+        assert f"gazesim sweep {folder} --resume" in err
+
+
+INTERRUPTED_SHORT = re.compile(r"interrupted: (\d+) of 4 runs complete")

@@ -228,8 +228,6 @@ def _run_locked(plan: SweepPlan, folder: Path, executor, on_progress, on_start) 
             on_progress(progress(outcome))
 
     index.write()
-    if on_start is not None:
-        on_start(progress(None))
 
     def result() -> SweepResult:
         return SweepResult(
@@ -244,6 +242,8 @@ def _run_locked(plan: SweepPlan, folder: Path, executor, on_progress, on_start) 
         )
 
     try:
+        if on_start is not None:  # inside: an interrupt it raises is reported as any other
+            on_start(progress(None))
         executor.run(tasks, done)
     except KeyboardInterrupt:
         index.scan([t.key for t in tasks])  # what is on disk: a worker may have finished a run unreported
