@@ -167,6 +167,9 @@ class AnalyticSight:
             dtype=float,
         ).reshape(-1, 3)
         self._frame_first = np.searchsorted(sh.prim_frame, np.arange(len(sh.frame_uid) + 1)).astype(np.int64)
+        # each robot's frames (its hands included) tested as one before their own spheres
+        robots = [h.uid for h in humanoids]
+        self._frame_group = np.array([robots.index(u) if u in robots else -1 for u in sh.frame_uid.tolist()])
         self._background = np.asarray(background, dtype=float)
         cfg = world.config
         if cfg.pedestal is not None:
@@ -337,6 +340,8 @@ class AnalyticSight:
             self._prim_colour,
             self._frame_first,
             sh.frame_owner,
+            self._frame_group,
+            len(self.world.humanoids),
             self._background,
             self._side[0],
             self._side[1],

@@ -7,7 +7,9 @@ returns, for each ray from its start to its end, the first primitive it meets an
 along the ray (a fraction in [0, 1], as pybullet's ``rayTestBatch`` reports it). A ray
 starting inside a primitive does not hit it, and a ray skips the frames its looker sees
 through (its own body). Each ray is tested only against the frames whose bounding sphere it
-passes, so the cost grows with the rays and the bodies near them, not with every primitive.
+passes, so the cost grows with the rays and the bodies near them, not with every primitive;
+:func:`perceive` first keeps, per (agent, stimulus), the frames the cone of that stimulus's
+rays can meet, so each of its rays tests only those.
 
 Both kernels are compiled by numba on first use and cached on disk.
 """
@@ -215,15 +217,23 @@ def _cast(
     ez: float,
     looker: int,
     scene: tuple,
+    frames: np.ndarray,
+    n_frames: int,
 ) -> tuple[int, float]:  # pragma: no cover - compiled
     """(first primitive met, fraction) of one ray from s to e; (-1, 1.0) for none. ``scene``:
     (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres,
-    frame_radii), as :func:`first_hits` describes them."""
-    prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii = scene
+    frame_radii), as :func:`first_hits` describes them, and each primitive's world height
+    range (:func:`z_extents`; a primitive the ray passes wholly above or below is skipped);
+    the ray is tested against the frames ``frames[:n_frames]``, in that order (all of them, or
+    those :func:`_candidates` kept)."""
+    prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii = scene[:8]
+    prim_zlo, prim_zhi = scene[8], scene[9]
+    ray_zlo, ray_zhi = min(sz, ez), max(sz, ez)
     vx, vy, vz = ex - sx, ey - sy, ez - sz
     vv = vx * vx + vy * vy + vz * vz
     best, best_k = np.inf, -1
-    for f in range(frame_owner.shape[0]):
+    for i_frame in range(n_frames):
+        f = frames[i_frame]
         if frame_owner[f] >= 0 and frame_owner[f] == looker:
             continue
         rad = frame_radii[f]
@@ -237,6 +247,8 @@ def _cast(
             if proj - rad / np.sqrt(vv) > best:
                 continue  # the sphere lies wholly beyond the nearest hit so far
         for k in range(frame_first[f], frame_first[f + 1]):
+            if ray_zlo > prim_zhi[k] or ray_zhi < prim_zlo[k]:
+                continue
             cx, cy, cz = sx - centres[k, 0], sy - centres[k, 1], sz - centres[k, 2]
             reach = prim_size[k, 4]
             if reach < np.inf:  # the ray's nearest approach to the primitive's bounding sphere
@@ -282,7 +294,13 @@ def _first_hits(
     hit: np.ndarray,
     fraction: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    scene = (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
+    prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
+    z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
+    scene = (
+        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
+        prim_zlo, prim_zhi,
+    )  # fmt: skip
+    every_frame = np.arange(frame_owner.shape[0])
     for r in range(starts.shape[0]):
         hit[r], fraction[r] = _cast(
             starts[r, 0],
@@ -293,6 +311,8 @@ def _first_hits(
             ends[r, 2],
             lookers[r],
             scene,
+            every_frame,
+            every_frame.shape[0],
         )
 
 
@@ -331,6 +351,163 @@ def first_hits(
             fraction,
         )
     return hit, fraction
+
+
+_CULL_SLACK = 1e-6
+"""Metres added to every bounding sphere in :func:`_candidates`, so that rounding can only keep
+a frame that exact arithmetic would drop, never the reverse."""
+
+
+@numba.njit(cache=True, nogil=True)
+def _candidates(
+    ex: float,
+    ey: float,
+    ez: float,
+    cx: float,
+    cy: float,
+    cz: float,
+    ball: float,
+    length: float,
+    looker: int,
+    frame_owner: np.ndarray,
+    frame_centres: np.ndarray,
+    frame_radii: np.ndarray,
+    frame_group: np.ndarray,
+    group_centres: np.ndarray,
+    group_radii: np.ndarray,
+    group_state: np.ndarray,
+    out: np.ndarray,
+) -> int:  # pragma: no cover - compiled
+    """The frames a ray from the eye e through the ball of radius ``ball`` around c, no longer
+    than ``length``, can meet, in frame order, written to ``out``; returns their number.
+
+    Every such ray lies in the cone from e whose half angle alpha has sin(alpha) = ball / |c - e|,
+    cut at ``length`` from e. A frame is dropped when its bounding sphere misses that cone: it
+    lies beyond ``length``, or its distance to the cone's surface, b cos(alpha) - a sin(alpha)
+    for axial a and radial b, exceeds its radius (or the apex is the nearest point, a cos(alpha)
+    + b sin(alpha) < 0, and it does not contain the eye). A dropped frame is one the exact ray
+    test would skip for each of these rays, so casting against the kept ones gives the same
+    first hits; frames of unbounded extent, and every frame when the eye is inside the ball,
+    are kept. The looker's own frames are dropped (it sees through its body). Frames of one
+    group (a robot's links, ``frame_group[f]`` >= 0) are first tested as one: the group's
+    bounding sphere; ``group_state`` (one int per group) is scratch space.
+    """
+    ux, uy, uz = cx - ex, cy - ey, cz - ez
+    dist = np.sqrt(ux * ux + uy * uy + uz * uz)
+    n = 0
+    if dist <= ball:
+        for f in range(frame_owner.shape[0]):
+            if not (frame_owner[f] >= 0 and frame_owner[f] == looker):
+                out[n] = f
+                n += 1
+        return n
+    ux, uy, uz = ux / dist, uy / dist, uz / dist
+    sin_a = ball / dist
+    cos_a = np.sqrt(1.0 - sin_a * sin_a)
+    group_state[:] = 0  # 0: not tested yet, 1: its sphere meets the cone, 2: it does not
+    for f in range(frame_owner.shape[0]):
+        if frame_owner[f] >= 0 and frame_owner[f] == looker:
+            continue
+        g = frame_group[f]
+        if g >= 0:
+            if group_state[g] == 0:
+                miss = _misses_cone(
+                    group_centres[g, 0] - ex, group_centres[g, 1] - ey, group_centres[g, 2] - ez,
+                    group_radii[g] + _CULL_SLACK, ux, uy, uz, sin_a, cos_a, length,
+                )  # fmt: skip
+                group_state[g] = 2 if miss else 1
+            if group_state[g] == 2:
+                continue
+        rad = frame_radii[f]
+        if rad < np.inf:
+            wx, wy, wz = frame_centres[f, 0] - ex, frame_centres[f, 1] - ey, frame_centres[f, 2] - ez
+            if _misses_cone(wx, wy, wz, rad + _CULL_SLACK, ux, uy, uz, sin_a, cos_a, length):
+                continue
+        out[n] = f
+        n += 1
+    return n
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _misses_cone(
+    wx: float,
+    wy: float,
+    wz: float,
+    rad: float,
+    ux: float,
+    uy: float,
+    uz: float,
+    sin_a: float,
+    cos_a: float,
+    length: float,
+) -> bool:  # pragma: no cover - compiled
+    """Whether the sphere of radius ``rad`` at w (from the apex) misses the cone of axis u and
+    half angle alpha cut at ``length`` (see :func:`_candidates`)."""
+    ww = wx * wx + wy * wy + wz * wz
+    if ww <= rad * rad:  # the sphere holds the apex
+        return False
+    if ww > (length + rad) * (length + rad):
+        return True
+    a = wx * ux + wy * uy + wz * uz
+    b = np.sqrt(max(ww - a * a, 0.0))
+    return a * cos_a + b * sin_a < 0.0 or b * cos_a - a * sin_a > rad
+
+
+@numba.njit(cache=True, nogil=True)
+def z_extents(
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    centres: np.ndarray,
+    rotations: np.ndarray,
+    zlo: np.ndarray,
+    zhi: np.ndarray,
+) -> None:  # pragma: no cover - compiled
+    """Each placed primitive's world height range: its centre's height -/+ the vertical half
+    extent of its local bounding box (a box's half extents, a sphere's radius on every axis, a
+    cylinder's radius across and half length along z), widened by ``_CULL_SLACK``; a plane's
+    is unbounded."""
+    for k in range(prim_kind.shape[0]):
+        kind = prim_kind[k]
+        if kind == PLANE:
+            zlo[k], zhi[k] = -np.inf, np.inf
+            continue
+        if kind == BOX:
+            e0, e1, e2 = prim_size[k, 0], prim_size[k, 1], prim_size[k, 2]
+        elif kind == SPHERE:
+            e0 = e1 = e2 = prim_size[k, 0]
+        else:
+            e0 = e1 = prim_size[k, 0]
+            e2 = prim_size[k, 1]
+        half = abs(rotations[k, 2, 0]) * e0 + abs(rotations[k, 2, 1]) * e1 + abs(rotations[k, 2, 2]) * e2
+        zlo[k] = centres[k, 2] - half - _CULL_SLACK
+        zhi[k] = centres[k, 2] + half + _CULL_SLACK
+
+
+@numba.njit(cache=True, nogil=True)
+def group_spheres(
+    frame_group: np.ndarray, frame_centres: np.ndarray, frame_radii: np.ndarray, centres: np.ndarray, radii: np.ndarray
+) -> None:  # pragma: no cover - compiled
+    """A bounding sphere of each group of frames (centred at the mean of its frames' centres)."""
+    count = np.zeros(centres.shape[0])
+    centres[:] = 0.0
+    radii[:] = 0.0
+    for f in range(frame_group.shape[0]):
+        g = frame_group[f]
+        if g >= 0:
+            for i in range(3):
+                centres[g, i] += frame_centres[f, i]
+            count[g] += 1.0
+    for g in range(centres.shape[0]):
+        if count[g] > 0:
+            for i in range(3):
+                centres[g, i] /= count[g]
+    for f in range(frame_group.shape[0]):
+        g = frame_group[f]
+        if g >= 0:
+            dx = frame_centres[f, 0] - centres[g, 0]
+            dy = frame_centres[f, 1] - centres[g, 1]
+            dz = frame_centres[f, 2] - centres[g, 2]
+            radii[g] = max(radii[g], np.sqrt(dx * dx + dy * dy + dz * dz) + frame_radii[f])
 
 
 @numba.njit(cache=True, nogil=True)
@@ -390,6 +567,8 @@ def perceive(
     prim_colour: np.ndarray,
     frame_first: np.ndarray,
     frame_owner: np.ndarray,
+    frame_group: np.ndarray,
+    n_groups: int,
     background: np.ndarray,
     side_uid: int,
     side_below: float,
@@ -434,10 +613,19 @@ def perceive(
     kinematics(com, quat, velocity, source, offset, positions, velocities)
     eye_pos = np.empty((eye_rows.shape[0], 3))
     kinematics(com, quat, velocity, eye_rows, eye_offset, eye_pos, np.empty((eye_rows.shape[0], 3)))
-    scene = (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
+    prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
+    z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
+    scene = (
+        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
+        prim_zlo, prim_zhi,
+    )  # fmt: skip
     n_ring = cos_ring.shape[0]
     limit = move * move
     up_share, side_share, ring_scale, reach_past = geometry[0], geometry[1], geometry[2], geometry[3]
+    frames = np.empty(frame_owner.shape[0], dtype=np.int64)
+    group_centres, group_radii = np.empty((n_groups, 3)), np.empty(n_groups)
+    group_spheres(frame_group, frame_centres, frame_radii, group_centres, group_radii)
+    group_state = np.zeros(n_groups, dtype=np.int64)
     for a in range(eye_pos.shape[0]):
         ex, ey, ez = eye_pos[a, 0], eye_pos[a, 1], eye_pos[a, 2]
         q = eye_rows[a]
@@ -462,9 +650,23 @@ def perceive(
             u_x, u_y, u_z = s_y * dz, -s_x * dz, s_x * dy - s_y * dx
             r, hh = radius[u], half_height[u]
             in_view = (lx * fx + ly * fy + lz * fz) / max(norm, 1e-9) >= cos_half[a]
+            due = True
+            if every > 1:
+                mx, my, mz = px - memory_at[bank, j, 0], py - memory_at[bank, j, 1], pz - memory_at[bank, j, 2]
+                nx, ny, nz = ex - memory_eye[bank, j, 0], ey - memory_eye[bank, j, 1], ez - memory_eye[bank, j, 2]
+                due = (turn + j) % every == 0 or mx * mx + my * my + mz * mz > limit
+                due = due or nx * nx + ny * ny + nz * nz > limit
+            ring = ring_scale * np.sqrt(r * r + hh * hh)
+            reach = max(r, hh)
+            n_frames = 0
+            if in_view or due:  # every ray below ends within `ball` of the stimulus, or past the ring
+                ball = max(ring, max(up_share * hh, side_share * r) + reach)
+                n_frames = _candidates(
+                    ex, ey, ez, px, py, pz, ball, norm + ball + reach_past, lookers[a], frame_owner,
+                    frame_centres, frame_radii, frame_group, group_centres, group_radii, group_state, frames,
+                )  # fmt: skip
             seen = False
             if in_view:
-                reach = max(r, hh)
                 for m in range(3):
                     if m == 0:
                         ox, oy, oz = px + up_share * hh * u_x, py + up_share * hh * u_y, pz + up_share * hh * u_z
@@ -480,6 +682,8 @@ def perceive(
                         oz + dz * reach,
                         lookers[a],
                         scene,
+                        frames,
+                        n_frames,
                     )
                     occluders[a, j, m] = prim_uid[k] if k >= 0 else -1
                     if k >= 0 and prim_uid[k] == target_uid[u] and prim_link[k] == target_link[u]:
@@ -488,14 +692,8 @@ def perceive(
                 for m in range(3):
                     occluders[a, j, m] = -1
             visible[a, j] = seen
-            if every > 1:
-                mx, my, mz = px - memory_at[bank, j, 0], py - memory_at[bank, j, 1], pz - memory_at[bank, j, 2]
-                nx, ny, nz = ex - memory_eye[bank, j, 0], ey - memory_eye[bank, j, 1], ez - memory_eye[bank, j, 2]
-                due = (turn + j) % every == 0 or mx * mx + my * my + mz * mz > limit
-                due = due or nx * nx + ny * ny + nz * nz > limit
-                if not due:
-                    continue
-            ring = ring_scale * np.sqrt(r * r + hh * hh)
+            if not due:
+                continue
             for m in range(n_ring):
                 tx = px + (cos_ring[m] * s_x + sin_ring[m] * u_x) * ring - ex
                 ty = py + (cos_ring[m] * s_y + sin_ring[m] * u_y) * ring - ey
@@ -510,6 +708,8 @@ def perceive(
                     ez + tz * stretch,
                     lookers[a],
                     scene,
+                    frames,
+                    n_frames,
                 )
                 if k < 0:
                     for i in range(3):
