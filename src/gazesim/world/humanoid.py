@@ -136,8 +136,8 @@ class Humanoid:
         self.neck_joints = [joints["neck_pan"], joints["neck_tilt"]]
         a = math.radians(self.cfg.yaw_deg)
         self._torso_frame = (  # base position and world-to-torso rotation, for look_at
-            np.array([*self.cfg.position, self.cfg.shoulder_height]),
-            np.array([[math.cos(a), math.sin(a), 0], [-math.sin(a), math.cos(a), 0], [0, 0, 1]]),
+            (float(self.cfg.position[0]), float(self.cfg.position[1]), float(self.cfg.shoulder_height)),
+            ((math.cos(a), math.sin(a), 0.0), (-math.sin(a), math.cos(a), 0.0), (0.0, 0.0, 1.0)),
         )
         self.hand_link = {s: links[f"hand_{s}"] for s in SIDES}
         self.wrist_joint = {s: joints.get(f"wrist_pitch_{s}") for s in SIDES}  # None without fingers
@@ -279,7 +279,12 @@ class Humanoid:
     def neck_angles_for(self, point: np.ndarray) -> tuple[float, float]:
         """(pan, tilt) that point the gaze ray at ``point`` (before the neck's limits)."""
         base, rot = self._torso_frame
-        x, y, z = (rot @ (np.asarray(point, dtype=float) - base)).tolist()
+        dx, dy, dz = (float(point[0]) - base[0], float(point[1]) - base[1], float(point[2]) - base[2])
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot
+        # rot @ d in floats, summed in matmul's order
+        x = r00 * dx + r01 * dy + r02 * dz
+        y = r10 * dx + r11 * dy + r12 * dz
+        z = r20 * dx + r21 * dy + r22 * dz
         z -= 0.05 + self.cfg.neck_length - 0.05
         pan = math.atan2(y, x)
         dist = max(math.hypot(math.hypot(x, y), z), 0.05)
