@@ -245,19 +245,23 @@ def crowded(n: int):
 def crowded_rates(counts: list[int], repeats: int) -> None:
     """Real-time factor per number of imitators, each episode against its own physics-only
     replay right after it (median of the pairs), and the cost of one more imitator in ms per
-    control tick (the slope of the median tick times)."""
+    control tick (the slope of the median tick times). The tables take turns, one episode of
+    each per repeat, so that a drift in the machine's speed falls on every N alike."""
     per_tick, per_tick_physics = [], []
-    for n in counts:
-        scenario = crowded(n)
-        rates, physics, ratios, ticks_ms = [], [], [], []
-        for _ in range(repeats):
+    scenarios = {n: crowded(n) for n in counts}
+    runs: dict[int, list[tuple[float, float, float]]] = {n: [] for n in counts}
+    for _ in range(repeats):
+        for n in counts:
             with Tape() as tape:
-                wall, simulated, ticks = env_loop(scenario, tape=tape)
-            p_wall, p_sim, _ = physics_only(tape, ticks, scenario)
-            rates.append(simulated / wall)
-            physics.append(p_sim / p_wall)
-            ratios.append(rates[-1] / physics[-1])
-            ticks_ms.append(1000 * wall / ticks)
+                wall, simulated, ticks = env_loop(scenarios[n], tape=tape)
+            p_wall, p_sim, _ = physics_only(tape, ticks, scenarios[n])
+            runs[n].append((simulated / wall, p_sim / p_wall, 1000 * wall / ticks))
+    for n in counts:
+        scenario = scenarios[n]
+        rates = [r for r, _, _ in runs[n]]
+        physics = [q for _, q, _ in runs[n]]
+        ratios = [r / q for r, q, _ in runs[n]]
+        ticks_ms = [t for _, _, t in runs[n]]
         emit(f"env_real_time_factor_{n}_imitators", statistics.median(rates), "simulated s / wall s")
         emit(f"env_physics_only_real_time_factor_{n}_imitators", statistics.median(physics), "simulated s / wall s")
         emit(
@@ -275,6 +279,9 @@ def crowded_rates(counts: list[int], repeats: int) -> None:
             float(np.polyfit(n, np.asarray(per_tick_physics), 1)[0]),
             "ms per control tick (its physics and motor control, from the replays)",
         )
+        slopes = [float(np.polyfit(n, [runs[k][r][2] for k in counts], 1)[0]) for r in range(repeats)]
+        emit("env_cost_per_extra_imitator_min_of_repeats", min(slopes), "ms per control tick (one repeat's slope)")
+        emit("env_cost_per_extra_imitator_max_of_repeats", max(slopes), "ms per control tick (one repeat's slope)")
 
 
 def whole_run() -> tuple[float, float]:
