@@ -118,8 +118,14 @@ class AgentSpec(_Strict):
         default=0.5,
         ge=0.0,
         le=2.0,
-        description="scripted demonstrator: how long before its hand is due at a movement's goal "
-        "its gaze cue moves there (Land et al. 1999: about 0.5 s)",
+        description="scripted demonstrator with gaze_lead 'scripted': how long before its hand is due "
+        "at a movement's goal its gaze cue moves there (an input, after Land et al. 1999: about 0.5 s)",
+    )
+    gaze_lead: Literal["scripted", "emergent"] = Field(
+        default="scripted",
+        description="scripted demonstrator: 'scripted', its gaze cue leaves the hand gaze_lead_s before "
+        "the hand is due at the goal; 'emergent', the cue is the grasp site until the grasp has closed, "
+        "then where the cup goes (Johansson et al. 2001), and the lead is what the task's timing makes it",
     )
     gaze_estimate: Literal["oracle", "head"] = Field(
         default="oracle",

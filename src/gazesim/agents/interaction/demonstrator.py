@@ -3,10 +3,20 @@
 The attention-framework paper (n.d.), section 5: "during the seriation of two objects, the teacher gazes successively
 the acting hand, the acting cup, the hand manipulating the cup and the target cup". The policy never
 scripts a look: it gives its own attention system a top-down task cue (the ``look`` action) and
-lets saliency, winner-take-all and inhibition of return decide. The cue moves from the moving
-hand to the goal of the movement ``lead_s`` before the hand is due there, as human eye–hand
-coordination does (gaze leads manipulation by about 0.56 s, Land et al. 1999; gaze goes to the
-grasp site and the target before the hand, Johansson et al. 2001).
+lets saliency, winner-take-all and inhibition of return decide. Where the cue goes is one of
+two rules (the agent's ``gaze_lead``):
+
+- ``scripted``: the cue moves from the moving hand to the goal of the movement ``lead_s``
+  before the hand is due there — a lead given as an input, after human eye–hand coordination
+  (gaze leads manipulation by about half a second, Land, Mennie & Rusted 1999).
+- ``emergent``: the cue is what the current movement needs the eyes for, with no time in it:
+  the grasp site while the hand reaches and closes on it, and, once the grasp has closed, the
+  place the cup goes to, for the whole transport and the placing (gaze goes to the grasp site
+  ahead of the hand, stays until the grasp is done, then leaves for the target before the hand
+  gets there; Johansson, Westling, Bäckström & Flanagan 2001). The hand is never cued: it is
+  looked at when its own saliency wins. The lead is then the time the hand still needs after
+  the eyes have left for the goal — the transport's own duration, which depends on the
+  distance — and the run's summary measures it (``demonstrator_gaze_lead``).
 """
 
 from __future__ import annotations
@@ -70,15 +80,29 @@ def plan_step(step: TaskStep, hand: str) -> list[Command]:
 class PlanExecutor:
     """Runs a list of motor commands one after another, with the eye leading the hand.
 
-    The next command starts when the motor controller reports the current one done. The
-    ``look`` cue is the acting hand while it travels and the movement's goal once the hand is
-    due there within ``lead_s``; a grasp or a placing keeps the cue on its object.
+    The next command starts when the motor controller reports the current one done. With
+    ``lead="scripted"`` the ``look`` cue is the acting hand while it travels and the movement's
+    goal once the hand is due there within ``lead_s``; a grasp or a placing keeps the cue on its
+    object. With ``lead="emergent"`` it is the movement's goal from the movement's start (the
+    grasp site for the reach and the grasp, the target for the transport and the placing), and
+    ``lead_s`` is not used.
     """
 
-    def __init__(self, name: str, spaces: AgentSpaces, *, table_half: tuple[float, float], lead_s: float) -> None:
+    def __init__(
+        self,
+        name: str,
+        spaces: AgentSpaces,
+        *,
+        table_half: tuple[float, float],
+        lead_s: float,
+        lead: str = "scripted",
+    ) -> None:
         if lead_s < 0:
             raise ValueError(f"lead_s={lead_s}: expected a non-negative time")
+        if lead not in ("scripted", "emergent"):
+            raise ValueError(f"lead={lead!r}: expected 'scripted' or 'emergent'")
         self.name, self.spaces, self.table_half, self.lead_s = name, spaces, table_half, lead_s
+        self.lead = lead
         self.plan: list[Command] = []
         self.k = 0
 
@@ -125,6 +149,10 @@ class PlanExecutor:
         return self.plan[0].target if self.plan else None
 
     def _cue(self, command: Command, motor: dict[str, Any]) -> str | None:
+        if self.lead == "emergent":
+            if command.schema in (MotorSchema.REACH, MotorSchema.GRASP):
+                return command.target or self.acting  # the grasp site, until the grasp has closed
+            return command.target or self.goal  # then where the cup goes
         hand_id = f"{self.name}.hand.{command.hand}"
         travelling = motor["status"] == "running" and motor.get("remaining", 0.0) > self.lead_s
         if command.schema in (MotorSchema.REACH, MotorSchema.TRANSPORT):
@@ -155,7 +183,10 @@ class DemonstratorPolicy:
     table_half
         Half extents of the table top (to encode table points).
     lead_s
-        How long before the hand is due at a movement's goal the gaze cue moves there.
+        ``lead="scripted"``: how long before the hand is due at a movement's goal the gaze cue
+        moves there.
+    lead
+        ``scripted`` or ``emergent`` (see the module notes).
     """
 
     def __init__(
@@ -166,11 +197,12 @@ class DemonstratorPolicy:
         *,
         table_half: tuple[float, float],
         lead_s: float = 0.5,
+        lead: str = "scripted",
     ) -> None:
         self.name = name
         self.steps = steps
         self.spaces = spaces
-        self.executor = PlanExecutor(name, spaces, table_half=table_half, lead_s=lead_s)
+        self.executor = PlanExecutor(name, spaces, table_half=table_half, lead_s=lead_s, lead=lead)
         self.reset()
 
     def reset(self, rng: np.random.Generator | None = None) -> None:

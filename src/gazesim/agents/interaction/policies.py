@@ -29,6 +29,7 @@ def interaction_policies(scenario: Scenario, spaces: Mapping[str, AgentSpaces]) 
                 spaces[name],
                 table_half=table_half,
                 lead_s=spec.gaze_lead_s,
+                lead=spec.gaze_lead,
             )
         else:
             policies[name] = ImitatorPolicy(
