@@ -5,8 +5,9 @@ demonstrator's ``gaze_lead`` ``scripted`` (its cue leaves the hand ``gaze_lead_s
 is due; an input) and ``emergent`` (the cue is the grasp site until the grasp has closed, then the
 cup's goal; no time in it) over ``--seeds`` seeds (no recording). The leads are those of the run's
 summary (``attention.demonstrator_gaze_lead.per_movement``: per reach and per transport, the
-uninterrupted look at the movement's goal before the hand gets there). Prints JSON lines
-``{"name": "<lead>.<measure>", "value", "lo", "hi", "n", "unit"}``: the leads' mean, median and
+uninterrupted look at the movement's goal before the hand gets there, and the first arrival of
+the gaze at the goal within the movement, breaks allowed). Prints JSON lines
+``{"name": "<lead>.<measure>", "value", "lo", "hi", "n", "unit"}``: both leads' mean, median and
 10th / 90th percentiles per movement kind (over all movements of all seeds), the share of
 movements with the gaze on the goal as the hand arrives, and per seed (95 % bootstrap intervals)
 ``recovered_equal``, ``imitation_nested`` and ``joint_share``. Land, Mennie & Rusted (1999) report
@@ -30,8 +31,10 @@ from gazesim.analysis import bootstrap_ci
 from gazesim.runner import run_one
 from gazesim.scenarios import apply_overrides, load_scenario, resolve
 
+Movement = tuple[str, float | None, float | None]
 
-def one(job: tuple[str, str, int]) -> tuple[str, list[tuple[str, float | None]], dict[str, float]]:
+
+def one(job: tuple[str, str, int]) -> tuple[str, list[Movement], dict[str, float]]:
     scenario, lead, seed = job
     base = apply_overrides(load_scenario(scenario), {"agents": {"demonstrator": {"gaze_lead": lead}}})
     with tempfile.TemporaryDirectory() as out:
@@ -39,7 +42,8 @@ def one(job: tuple[str, str, int]) -> tuple[str, list[tuple[str, float | None]],
         summary = json.loads((result.path / "summary.json").read_text())
     imitation = summary["outcome"]["imitation"]
     joint = summary["attention"]["joint_attention"]["imitator"]
-    movements = [(m["movement"], m["lead_s"]) for m in summary["attention"]["demonstrator_gaze_lead"]["per_movement"]]
+    per_movement = summary["attention"]["demonstrator_gaze_lead"]["per_movement"]
+    movements = [(m["movement"], m["lead_s"], m["first_lead_s"]) for m in per_movement]
     return (
         lead,
         movements,
@@ -62,7 +66,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     args = parser.parse_args()
     jobs = [(args.scenario, lead, seed) for lead in ("scripted", "emergent") for seed in range(args.seeds)]
-    moves: dict[str, list[tuple[str, float | None]]] = {}
+    moves: dict[str, list[Movement]] = {}
     runs: dict[str, list[dict[str, float]]] = {}
     with ProcessPoolExecutor(args.workers) as pool:
         for lead, movements, measures in pool.map(one, jobs):
@@ -70,14 +74,16 @@ def main() -> None:
             runs.setdefault(lead, []).append(measures)
     for lead in ("scripted", "emergent"):
         for kind in ("reach", "transport"):
-            leads = np.array([v for k, v in moves[lead] if k == kind and v is not None])
-            n = len([1 for k, _ in moves[lead] if k == kind])
-            emit(f"{lead}.{kind}.on_goal_share", len(leads) / n if n else float("nan"), "share of movements", n=n)
-            if len(leads):
-                emit(f"{lead}.{kind}.lead_mean_s", leads.mean(), "s", n=len(leads))
-                emit(f"{lead}.{kind}.lead_median_s", np.median(leads), "s", n=len(leads))
-                emit(f"{lead}.{kind}.lead_p10_s", np.percentile(leads, 10), "s", n=len(leads))
-                emit(f"{lead}.{kind}.lead_p90_s", np.percentile(leads, 90), "s", n=len(leads))
+            n = len([1 for k, _, _ in moves[lead] if k == kind])
+            for column, prefix in ((1, "lead"), (2, "first_lead")):  # unbroken look / first arrival
+                leads = np.array([m[column] for m in moves[lead] if m[0] == kind and m[column] is not None])
+                if column == 1:
+                    emit(f"{lead}.{kind}.on_goal_share", len(leads) / n if n else float("nan"), "share", n=n)
+                if len(leads):
+                    emit(f"{lead}.{kind}.{prefix}_mean_s", leads.mean(), "s", n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_median_s", np.median(leads), "s", n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_p10_s", np.percentile(leads, 10), "s", n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_p90_s", np.percentile(leads, 90), "s", n=len(leads))
         for measure in ("recovered_equal", "imitation_nested", "joint_share"):
             values = np.array([r[measure] for r in runs[lead]])
             values = values[np.isfinite(values)]

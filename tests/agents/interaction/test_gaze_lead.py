@@ -6,6 +6,7 @@ from __future__ import annotations
 from functools import cache
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from gazesim.agents.interaction.demonstrator import PlanExecutor, plan_step
@@ -91,3 +92,24 @@ def test_the_emergent_lead_varies_with_the_movement_and_is_measured_from_the_tim
     assert (values >= 0).all() and np.ptp(values) >= 0.2, values
     scripted = np.array([m["lead_s"] for m in leads(seed, "scripted")], dtype=float)
     assert np.ptp(scripted) <= 0.05, scripted  # the contrast: the input's lead, to a tick
+
+
+def test_the_lead_is_the_unbroken_look_and_the_first_lead_counts_from_the_first_arrival():
+    phases = ["1→2: transport"] * 5 + ["1→2: place_into"]
+    targets = ["demonstrator.hand.left", "cup2", "cup2", "demonstrator.hand.left", "cup2", "cup2"]
+    timeline = pd.DataFrame(
+        {
+            "step": range(6),
+            "t": [0.0, 0.1, 0.2, 0.3, 0.4, 0.5],
+            "agent": ["demonstrator"] * 6,
+            "phase": phases,
+            "target": targets,
+        }
+    )
+    (move,) = gaze_leads(timeline, "demonstrator")
+    assert move["goal"] == "cup2" and move["movement"] == "transport"
+    assert move["lead_s"] == pytest.approx(0.1)  # since the look that began at 0.4
+    assert move["first_lead_s"] == pytest.approx(0.4)  # since the gaze first reached cup2 at 0.1
+    timeline.loc[4, "target"] = "cup1"  # off the goal as the hand arrives: no lead of either kind
+    (move,) = gaze_leads(timeline, "demonstrator")
+    assert move["lead_s"] is None and move["first_lead_s"] is None

@@ -146,7 +146,11 @@ def summarise(task: Any, record: Any, reports: Mapping[str, Any]) -> dict[str, A
     if task.kind == "seriation":
         leads = gaze_leads(timeline, demonstrator)
         values = [x["lead_s"] for x in leads if x["lead_s"] is not None]
+        rule = scenario.agents[demonstrator]
         attention["demonstrator_gaze_lead"] = {
+            # scripted: the lead is the scenario's gaze_lead_s, an input; emergent: no time is given
+            "rule": rule.gaze_lead,
+            "input_lead_s": rule.gaze_lead_s if rule.gaze_lead == "scripted" else None,
             "per_movement": leads,
             "mean_s": round(float(np.mean(values)), 4) if values else None,
             "on_goal_share": round(len(values) / len(leads), 4) if leads else None,
@@ -220,6 +224,8 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
     ``place_into``. The gaze arrives at the first tick of that movement phase on which the
     agent attends the goal (and keeps it until the hand arrives). Lead = hand arrival − gaze
     arrival, in seconds; None when the gaze was not on the goal as the hand arrived.
+    ``first_lead_s`` counts from the first tick of the movement on which the agent attended
+    the goal at all (breaks allowed), under the same condition.
     """
     mine = timeline[timeline["agent"] == agent].sort_values("step", kind="stable")
     phases = mine["phase"].astype(str).tolist()
@@ -236,6 +242,11 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
         while start > 0 and phases[start - 1] == phases[i - 1] and targets[start - 1] == goal:
             start -= 1
         on_goal = targets[i - 1] == goal
+        first = start
+        while first > 0 and phases[first - 1] == phases[i - 1]:
+            first -= 1
+        while targets[first] != goal and first < start:
+            first += 1
         out.append(
             {
                 "step": label,
@@ -243,6 +254,7 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
                 "goal": goal,
                 "hand_arrives": times[i],
                 "lead_s": round(times[i] - times[start], 6) if on_goal else None,
+                "first_lead_s": round(times[i] - times[first], 6) if on_goal else None,
             }
         )
     return out
