@@ -5,9 +5,9 @@ demonstrator's ``gaze_lead`` ``scripted`` (its cue leaves the hand ``gaze_lead_s
 is due; an input) and ``emergent`` (the cue is the grasp site until the grasp has closed, then the
 cup's goal; no time in it) over ``--seeds`` seeds (no recording). The leads are those of the run's
 summary (``attention.demonstrator_gaze_lead.per_movement``: per reach and per transport, the
-uninterrupted look at the movement's goal before the hand gets there, and the first arrival of
-the gaze at the goal within the movement, breaks allowed). Prints JSON lines
-``{"name": "<lead>.<measure>", "value", "lo", "hi", "n", "unit"}``: both leads' mean, median and
+uninterrupted look at the movement's goal before the hand gets there, and the share of the
+movement's ticks spent on its goal). Prints JSON lines
+``{"name": "<lead>.<measure>", "value", "lo", "hi", "n", "unit"}``: both figures' mean, median and
 10th / 90th percentiles per movement kind (over all movements of all seeds), the share of
 movements with the gaze on the goal as the hand arrives, and per seed (95 % bootstrap intervals)
 ``recovered_equal``, ``imitation_nested`` and ``joint_share``. Land, Mennie & Rusted (1999) report
@@ -43,7 +43,7 @@ def one(job: tuple[str, str, int]) -> tuple[str, list[Movement], dict[str, float
     imitation = summary["outcome"]["imitation"]
     joint = summary["attention"]["joint_attention"]["imitator"]
     per_movement = summary["attention"]["demonstrator_gaze_lead"]["per_movement"]
-    movements = [(m["movement"], m["lead_s"], m["first_lead_s"]) for m in per_movement]
+    movements = [(m["movement"], m["lead_s"], m["goal_share"]) for m in per_movement]
     return (
         lead,
         movements,
@@ -75,15 +75,16 @@ def main() -> None:
     for lead in ("scripted", "emergent"):
         for kind in ("reach", "transport"):
             n = len([1 for k, _, _ in moves[lead] if k == kind])
-            for column, prefix in ((1, "lead"), (2, "first_lead")):  # unbroken look / first arrival
+            for column, prefix in ((1, "lead"), (2, "goal_share")):  # unbroken look / time on the goal
                 leads = np.array([m[column] for m in moves[lead] if m[0] == kind and m[column] is not None])
                 if column == 1:
                     emit(f"{lead}.{kind}.on_goal_share", len(leads) / n if n else float("nan"), "share", n=n)
                 if len(leads):
-                    emit(f"{lead}.{kind}.{prefix}_mean_s", leads.mean(), "s", n=len(leads))
-                    emit(f"{lead}.{kind}.{prefix}_median_s", np.median(leads), "s", n=len(leads))
-                    emit(f"{lead}.{kind}.{prefix}_p10_s", np.percentile(leads, 10), "s", n=len(leads))
-                    emit(f"{lead}.{kind}.{prefix}_p90_s", np.percentile(leads, 90), "s", n=len(leads))
+                    unit = "s" if column == 1 else "share of the movement's ticks"
+                    emit(f"{lead}.{kind}.{prefix}_mean", leads.mean(), unit, n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_median", np.median(leads), unit, n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_p10", np.percentile(leads, 10), unit, n=len(leads))
+                    emit(f"{lead}.{kind}.{prefix}_p90", np.percentile(leads, 90), unit, n=len(leads))
         for measure in ("recovered_equal", "imitation_nested", "joint_share"):
             values = np.array([r[measure] for r in runs[lead]])
             values = values[np.isfinite(values)]

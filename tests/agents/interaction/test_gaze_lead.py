@@ -94,7 +94,7 @@ def test_the_emergent_lead_varies_with_the_movement_and_is_measured_from_the_tim
     assert np.ptp(scripted) <= 0.05, scripted  # the contrast: the input's lead, to a tick
 
 
-def test_the_lead_is_the_unbroken_look_and_the_first_lead_counts_from_the_first_arrival():
+def test_the_lead_is_the_unbroken_look_and_the_goal_share_counts_every_tick_on_the_goal():
     phases = ["1→2: transport"] * 5 + ["1→2: place_into"]
     targets = ["demonstrator.hand.left", "cup2", "cup2", "demonstrator.hand.left", "cup2", "cup2"]
     timeline = pd.DataFrame(
@@ -109,7 +109,7 @@ def test_the_lead_is_the_unbroken_look_and_the_first_lead_counts_from_the_first_
     (move,) = gaze_leads(timeline, "demonstrator")
     assert move["goal"] == "cup2" and move["movement"] == "transport"
     assert move["lead_s"] == pytest.approx(0.1)  # since the look that began at 0.4
-    assert move["first_lead_s"] == pytest.approx(0.4)  # since the gaze first reached cup2 at 0.1
+    assert move["goal_share"] == pytest.approx(3 / 5)  # 3 of the transport's 5 ticks on cup2
     timeline.loc[4, "target"] = "cup1"  # off the goal as the hand arrives: no lead of either kind
     (move,) = gaze_leads(timeline, "demonstrator")
-    assert move["lead_s"] is None and move["first_lead_s"] is None
+    assert move["lead_s"] is None and move["goal_share"] == pytest.approx(2 / 5)

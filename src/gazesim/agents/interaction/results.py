@@ -224,8 +224,8 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
     ``place_into``. The gaze arrives at the first tick of that movement phase on which the
     agent attends the goal (and keeps it until the hand arrives). Lead = hand arrival − gaze
     arrival, in seconds; None when the gaze was not on the goal as the hand arrived.
-    ``first_lead_s`` counts from the first tick of the movement on which the agent attended
-    the goal at all (breaks allowed), under the same condition.
+    ``goal_share`` is the share of the movement's ticks on which the agent attended the goal
+    (how much of the movement the eyes spent at its end, breaks and all).
     """
     mine = timeline[timeline["agent"] == agent].sort_values("step", kind="stable")
     phases = mine["phase"].astype(str).tolist()
@@ -245,8 +245,7 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
         first = start
         while first > 0 and phases[first - 1] == phases[i - 1]:
             first -= 1
-        while targets[first] != goal and first < start:
-            first += 1
+        on_goal_ticks = sum(1 for k in range(first, i) if targets[k] == goal)
         out.append(
             {
                 "step": label,
@@ -254,7 +253,7 @@ def gaze_leads(timeline: pd.DataFrame, agent: str) -> list[dict[str, Any]]:
                 "goal": goal,
                 "hand_arrives": times[i],
                 "lead_s": round(times[i] - times[start], 6) if on_goal else None,
-                "first_lead_s": round(times[i] - times[first], 6) if on_goal else None,
+                "goal_share": round(on_goal_ticks / (i - first), 6),
             }
         )
     return out
