@@ -240,6 +240,26 @@ BAD = [
         id="weight-budget-past-the-solver",
     ),
     pytest.param(
+        {"agents": {"imitator": {"perception": "blurry"}}},
+        ["agents.imitator.perception", "'ideal' or 'acuity'", "'blurry'"],
+        id="unknown-perception",
+    ),
+    pytest.param(
+        {"agents": {"imitator": {"perception": "acuity", "acuity": {"foveal_radius_deg": -1}}}},
+        ["agents.imitator.acuity.foveal_radius_deg", "greater than or equal to 0"],
+        id="negative-foveal-radius",
+    ),
+    pytest.param(
+        {"agents": {"imitator": {"acuity": {"e2_deg": 0}}}},
+        ["agents.imitator.acuity.e2_deg", "greater than 0"],
+        id="zero-e2",
+    ),
+    pytest.param(
+        {"agents": {"imitator": {"acuity": {"foveal_radius": 3}}}},
+        ["agents.imitator.acuity.foveal_radius", "unknown key", "did you mean 'foveal_radius_deg'"],
+        id="misspelt-acuity-key",
+    ),
+    pytest.param(
         {"agents": {"imitator": {"attention": {"preset": "gaze", "gains": {"gaze": 1e300}}}}},
         ["agents.imitator.attention.gains.gaze", "less than or equal to 1000000"],
         id="unit-gain-past-the-sums",

@@ -21,6 +21,7 @@ from gazesim.world.config import WorldConfig, standard_scene
 
 __all__ = [
     "NAME_PATTERN",
+    "AcuitySpec",
     "AgentSpec",
     "Role",
     "Scenario",
@@ -106,6 +107,54 @@ MAX_LINK_S = 60.0
 """Longest dwell a precedence link can be asked for, seconds."""
 
 
+class AcuitySpec(_Strict):
+    """``perception: acuity``: how an agent's reading of a stimulus degrades with its
+    eccentricity e (``gazesim.agents.interaction.acuity``; ``docs/attention.md``, "Sight with
+    acuity"). Standard deviations grow by the linear law sd(e) = sd0 (1 + e / E2) (Strasburger,
+    Rentschler & Jüttner 2011); the values are inputs, chosen, not taken from a paper."""
+
+    foveal_radius_deg: float = Field(
+        default=2.5,
+        ge=0.0,
+        le=90.0,
+        description="a visible stimulus this close to the line of sight is resolved: its colour and size "
+        "are read without noise, and kept while it stays in view (an input: the fovea is about 5 deg across)",
+    )
+    e2_deg: float = Field(
+        default=2.0,
+        gt=0.0,
+        le=90.0,
+        description="E2 of position and size, deg: their noise doubles at this eccentricity (an input, within "
+        "the 1-3 deg Strasburger et al. 2011 review for acuity-type tasks)",
+    )
+    position_sd_deg: float = Field(
+        default=0.1,
+        ge=0.0,
+        le=10.0,
+        description="angular standard deviation of a perceived position at the fovea, deg (an input)",
+    )
+    colour_sd: float = Field(
+        default=0.01,
+        ge=0.0,
+        le=1.0,
+        description="standard deviation of a perceived RGB channel (0-1) at the fovea, for the stimulus and "
+        "its context readings (an input)",
+    )
+    colour_e2_deg: float = Field(
+        default=1.0,
+        gt=0.0,
+        le=90.0,
+        description="E2 of colour, deg: below e2_deg, since colour sensitivity falls faster with eccentricity "
+        "than acuity (Mullen & Kingdom 2002); the value is an input",
+    )
+    size_sd: float = Field(
+        default=0.03,
+        ge=0.0,
+        le=1.0,
+        description="standard deviation of the log of a perceived size at the fovea, a Weber fraction (an input)",
+    )
+
+
 class AgentSpec(_Strict):
     """One agent: its role, its attention system and, for an imitator, its stage."""
 
@@ -133,6 +182,15 @@ class AgentSpec(_Strict):
         le=45.0,
         description="gaze_estimate 'head': standard deviation of the perceived gaze direction, "
         "degrees per axis (people judge another's gaze to a few degrees)",
+    )
+    perception: Literal["ideal", "acuity"] = Field(
+        default="ideal",
+        description="how the agent reads what it sees: 'ideal', every visible stimulus exactly (the paper's "
+        "read of the simulation); 'acuity', position, colour and size noisier the farther from its line of "
+        "sight, exact only near the fovea (see acuity)",
+    )
+    acuity: AcuitySpec = Field(
+        default_factory=AcuitySpec, description="perception 'acuity': its parameters (ignored with 'ideal')"
     )
     link_share: float = Field(
         default=0.5,

@@ -57,6 +57,10 @@ PERCEPTION_BRANCH = 1 << 20
 """The spawn key of the perception streams' branch of an episode's SeedSequence (far from the
 children ``spawn`` gives the layout, attention and policy streams)."""
 
+ACUITY_BRANCH = PERCEPTION_BRANCH + 1
+"""The spawn key of the acuity streams' branch (``perception: acuity``): apart from the
+perception streams, so that turning acuity on changes no other stream."""
+
 
 @dataclass(frozen=True)
 class EpisodeStreams:
@@ -66,7 +70,8 @@ class EpisodeStreams:
 
     ``layout`` is the task's (how the episode starts); ``attention[a]`` and ``policy[a]`` are
     agent ``a``'s attention system's and policy's; ``perception[a]`` its perception noise's
-    (a branch of its own, so that the other streams are those of a world without it).
+    (a branch of its own, so that the other streams are those of a world without it);
+    ``acuity[a]`` the noise of its sight with acuity (another branch of its own).
     """
 
     seed: int
@@ -74,6 +79,7 @@ class EpisodeStreams:
     attention: Mapping[str, np.random.Generator]
     policy: Mapping[str, np.random.Generator]
     perception: Mapping[str, np.random.Generator] = field(default_factory=dict)
+    acuity: Mapping[str, np.random.Generator] = field(default_factory=dict)
 
     @classmethod
     def spawn(cls, seed: int, agents: Sequence[str]) -> EpisodeStreams:
@@ -85,6 +91,10 @@ class EpisodeStreams:
             policy={a: np.random.default_rng(children[2 * i + 1]) for i, a in enumerate(agents)},
             perception={
                 a: np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(PERCEPTION_BRANCH, i)))
+                for i, a in enumerate(agents)
+            },
+            acuity={
+                a: np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(ACUITY_BRANCH, i)))
                 for i, a in enumerate(agents)
             },
         )

@@ -14,8 +14,10 @@ from typing import Any
 import numba
 import numpy as np
 
+from gazesim.agents.interaction.acuity import FovealMemory
 from gazesim.agents.motor import MotorController, MotorStatus
 from gazesim.attention import AttentionSystem, Fixation, Stimuli, TopDown
+from gazesim.scenarios.schema import AcuitySpec
 from gazesim.spaces import AgentSpaces, Command
 from gazesim.tasks import NO_GAZE, GazeSample
 
@@ -40,6 +42,9 @@ class AgentState:
     gaze_noise_deg: float = 3.0
     gaze_rng: np.random.Generator | None = None
     partner_point: np.ndarray | None = None
+    acuity: AcuitySpec | None = None  # None: the ideal sight
+    acuity_rng: np.random.Generator | None = None
+    foveal: FovealMemory | None = None
     status: Any = MotorStatus.DONE
     percept: dict[str, np.ndarray] = field(default_factory=dict)
     fixation: Fixation | None = None

@@ -16,6 +16,7 @@ import numpy as np
 from gymnasium import spaces
 
 from gazesim.agents.interaction import results
+from gazesim.agents.interaction.acuity import FovealMemory, perceive_with_acuity
 from gazesim.agents.interaction.gaze_reading import read_partner_gaze
 from gazesim.agents.interaction.looking import AgentState, gaze_sample, top_down
 from gazesim.agents.interaction.program import (
@@ -111,6 +112,7 @@ class InteractionTask(Task):
                 own_hands=own_hands,
                 gaze_estimate=spec.gaze_estimate,
                 gaze_noise_deg=spec.gaze_noise_deg,
+                acuity=spec.acuity if spec.perception == "acuity" else None,
             )
         self._scene_layout = {o: world.position(o).copy() for o in self.objects}
         self._base_layout = dict(self._scene_layout)
@@ -150,6 +152,9 @@ class InteractionTask(Task):
             state.new_events, state.actions, state.failed_grasps = [], [], 0
             state.place_target, state.seen_events = None, 0
             state.gaze_rng, state.partner_point = streams.perception[name], None
+            if state.acuity is not None:
+                state.acuity_rng = streams.acuity[name]
+                state.foveal = FovealMemory(len(state.spaces.stimuli))
         self.program.reset(world)
         self.rest_eyes = {name: world.humanoid(name).eye_pose()[0].copy() for name in self.agents}
         self.current_part = Part.DEMONSTRATION
@@ -331,6 +336,8 @@ class InteractionTask(Task):
         # every agent perceives the same instant (turning a head only sets its motor targets)
         percepts = world.perceive_many([(name, state.own_hands) for name, state in self.agents.items()])
         for (name, state), percept in zip(self.agents.items(), percepts, strict=True):
+            if state.acuity is not None:  # what it perceives replaces what the sight gives, for every reader
+                percept = self._perceived(world, name, state, percept)
             state.percept = percept
             stimuli = Stimuli.trusted(*[percept[k] for k in Stimuli.FIELDS])  # FIELDS: trusted's order
             state.partner_point = self._partner_gaze(world, state, stimuli)
@@ -343,6 +350,14 @@ class InteractionTask(Task):
         for name, fix in fixations.items():  # partners read the previous tick's gaze
             self.agents[name].fixation = fix
         return samples
+
+    @staticmethod
+    def _perceived(world: Any, name: str, state: AgentState, percept: dict[str, Any]) -> dict[str, Any]:
+        """The percept of an agent with ``perception: acuity`` (:mod:`.acuity`), from its eye's
+        pose at this instant."""
+        assert state.acuity is not None and state.foveal is not None and state.acuity_rng is not None
+        eye, forward = world.humanoid(name).eye_pose()
+        return perceive_with_acuity(percept, eye, forward, spec=state.acuity, memory=state.foveal, rng=state.acuity_rng)
 
     def _partner_gaze(self, world: Any, state: AgentState, stimuli: Stimuli) -> np.ndarray | None:
         """The point the agent takes its partner to look at (None: no cue): the partner's
