@@ -21,6 +21,7 @@ from gazesim.agents.interaction.acuity import (
     size_log_sd,
 )
 from gazesim.conformance import check_whole_episode_determinism
+from gazesim.scenarios import ScenarioError
 from gazesim.scenarios.schema import AcuitySpec
 from gazesim.tasks.records import PERCEPTION_BRANCH
 
@@ -250,3 +251,9 @@ def test_acuity_draws_nothing_from_the_gaze_reading_stream(monkeypatch):
     for _ in run_short(agents=agents):
         pass
     assert len(readings) > 20
+
+
+@pytest.mark.parametrize(("scenario", "agent"), [("visual-search", "babybot"), ("ball-approach", "rover")])
+def test_a_single_robot_task_refuses_acuity_instead_of_ignoring_it(scenario, agent):
+    with pytest.raises(ScenarioError, match=f"agents.{agent}.perception: 'acuity' is a demonstrator–imitator option"):
+        gazesim_env.parallel_env(scenario, agents={agent: {"perception": "acuity"}})

@@ -94,6 +94,10 @@ class BallApproachTask(Task):
         (agent,) = scenario.agents.values()
         if agent.role is not Role.ROBOT:
             raise ValueError(f"agents.{world.wheeled_robot.name}.role: expected 'robot'")
+        if agent.perception != "ideal":
+            raise ValueError(
+                f"agents.{world.wheeled_robot.name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'"
+            )
         try:
             scenario.task.positions()
         except ValueError as exc:

@@ -73,6 +73,8 @@ class BlockTransportTask(Task):
         ((name, agent),) = scenario.agents.items()
         if agent.role is not Role.ROBOT:
             raise ValueError(f"agents.{name}.role: expected 'robot'")
+        if agent.perception != "ideal":
+            raise ValueError(f"agents.{name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'")
 
     @classmethod
     def check_runnable(cls, scenario: Any) -> None:

@@ -74,6 +74,8 @@ class VisualSearchTask(Task):
         ((name, agent),) = scenario.agents.items()
         if agent.role is not Role.ROBOT:
             raise ValueError(f"agents.{name}.role: expected 'robot'")
+        if agent.perception != "ideal":
+            raise ValueError(f"agents.{name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'")
         toys = {t.id for t in world.toys}
         for target in scenario.task.targets:
             if target not in toys:

@@ -1,0 +1,1 @@
+../src/gazesim/agents/interaction/sweeps/foveal-radius.yaml
