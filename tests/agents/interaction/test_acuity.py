@@ -4,9 +4,12 @@ tracking, and a short real run."""
 from __future__ import annotations
 
 import math
+import re
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -21,7 +24,7 @@ from gazesim.agents.interaction.acuity import (
     size_log_sd,
 )
 from gazesim.conformance import check_whole_episode_determinism
-from gazesim.scenarios import ScenarioError
+from gazesim.scenarios import ScenarioError, apply_overrides, load_scenario, resolve
 from gazesim.scenarios.schema import AcuitySpec
 from gazesim.tasks.records import PERCEPTION_BRANCH
 
@@ -257,3 +260,12 @@ def test_acuity_draws_nothing_from_the_gaze_reading_stream(monkeypatch):
 def test_a_single_robot_task_refuses_acuity_instead_of_ignoring_it(scenario, agent):
     with pytest.raises(ScenarioError, match=f"agents.{agent}.perception: 'acuity' is a demonstrator–imitator option"):
         gazesim_env.parallel_env(scenario, agents={agent: {"perception": "acuity"}})
+
+
+def test_the_yaml_of_the_docs_turns_acuity_on():
+    doc = (Path(__file__).resolve().parents[3] / "docs" / "attention.md").read_text(encoding="utf-8")
+    section = doc.split("## Sight with acuity", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```yaml\n(.*?)```", section, flags=re.S)
+    scenario = apply_overrides(resolve(load_scenario("cup-seriation"), "gaze", 0), yaml.safe_load(block), label="doc")
+    imitator = scenario.agents["imitator"]
+    assert imitator.perception == "acuity" and imitator.acuity.colour_e2_deg == 1.0
