@@ -26,9 +26,9 @@ to the stimulus:
   and it is read peripherally until it is foveated again.
 
 Only visible stimuli are read; an invisible one's row is left as the sight gives it (the
-attention system gives it no colour or motion contrast, the watcher remembers only where it was
-seen). Which row is which object is still given: the agent is never wrong about identity, only
-about features — a known limitation. The parameter values are inputs (``AcuitySpec``), not
+attention system gives it no colour or motion contrast; the readers that still use such rows are
+listed in ``docs/attention.md``, "Sight with acuity"). Which row is which object is still given:
+the agent is never wrong about identity, only about features — a known limitation. The parameter values are inputs (``AcuitySpec``), not
 numbers taken from the papers; the papers give the form of each law and its direction.
 """
 
