@@ -115,7 +115,7 @@ def test_a_tracked_stimulus_keeps_its_foveal_reading_while_visible_and_loses_it_
         seen = step(far)
         assert np.array_equal(seen["colours"][0], exact["colours"][0]) and seen["sizes"][0] == 0.1
     unseen = step({**far, "visible": np.zeros(1, bool)})
-    assert np.array_equal(unseen["colours"], far["colours"])  # an unseen row is left as the sight gives it
+    assert np.array_equal(unseen["colours"][0], exact["colours"][0])  # an unseen row: its last reading
     again = step(far)
     assert not np.array_equal(again["colours"][0], exact["colours"][0])  # read peripherally again
     assert again["sizes"][0] not in (0.1, 0.05)
@@ -269,3 +269,16 @@ def test_the_yaml_of_the_docs_turns_acuity_on():
     scenario = apply_overrides(resolve(load_scenario("cup-seriation"), "gaze", 0), yaml.safe_load(block), label="doc")
     imitator = scenario.agents["imitator"]
     assert imitator.perception == "acuity" and imitator.acuity.colour_e2_deg == 1.0
+
+
+def test_a_stimulus_out_of_sight_holds_its_last_perceived_reading_not_the_sights():
+    memory = FovealMemory(2)
+    first = percept([at_eccentricity(30.0), at_eccentricity(40.0)], visible=[True, False])
+    seen = perceive(first, memory=memory, seed=1)
+    assert not np.array_equal(seen["colours"][0], first["colours"][0])  # read peripherally
+    moved = percept([at_eccentricity(30.0, 1.5), at_eccentricity(40.0, 1.5)], visible=[False, False])
+    moved["colours"][:] = (0.9, 0.9, 0.9)
+    later = perceive(moved, memory=memory, seed=2)
+    for key in ("positions", "colours", "context_colours", "sizes"):
+        assert np.array_equal(later[key][0], seen[key][0])  # what it last perceived of it
+        assert np.array_equal(later[key][1], moved[key][1])  # never seen: as the sight gives it

@@ -25,7 +25,8 @@ to the stimulus:
   the agent keeps that stored reading (it is *tracked*); a tick out of sight ends the tracking,
   and it is read peripherally until it is foveated again.
 
-Only visible stimuli are read; an invisible one's row is left as the sight gives it (the
+Only visible stimuli are read; an invisible one's row holds its last perceived reading, or, if
+it was never seen, is left as the sight gives it (the
 attention system gives it no colour or motion contrast; the readers that still use such rows are
 listed in ``docs/attention.md``, "Sight with acuity"). Which row is which object is still given:
 the agent is never wrong about identity, only about features — a known limitation. The parameter values are inputs (``AcuitySpec``), not
@@ -161,6 +162,27 @@ class FovealMemory:
         self.colours = np.full((n, 3), np.nan)
         self.sizes = np.full(n, np.nan)
         self.tracked = np.zeros(n, bool)
+        # the last perceived reading of each row (positions, colours, context, sizes), which
+        # stands for a row not visible now; None until the first tick
+        self.last: dict[str, np.ndarray] | None = None
+        self.ever_seen = np.zeros(n, bool)
+
+    def stand_in(self, visible: np.ndarray, reading: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """``reading`` (this tick's perceived arrays) with every row not visible now, but seen
+        before, given its last perceived reading instead of the sight's exact one; the visible
+        rows are remembered for later ticks. A row never seen keeps the sight's arrays."""
+        visible = np.asarray(visible, bool)
+        if self.last is None:
+            self.last = {k: np.array(v, float) for k, v in reading.items()}
+        stale = ~visible & self.ever_seen
+        out = {}
+        for key, value in reading.items():
+            last = self.last[key]
+            mask = stale.reshape((-1,) + (1,) * (value.ndim - 1))
+            out[key] = np.where(mask, last, value)
+            last[visible] = value[visible]
+        self.ever_seen |= visible
+        return out
 
     def update(self, visible: np.ndarray, resolved: np.ndarray, colours: np.ndarray, sizes: np.ndarray) -> np.ndarray:
         """Take one tick: tracking lapses for every stimulus not visible, the ``resolved`` ones
@@ -210,8 +232,9 @@ def perceive_with_acuity(
     Returns
     -------
     dict
-        A new percept: positions, colours, context colours and sizes of visible rows perceived
-        (new arrays); ids, kinds, velocities and visibility as given.
+        A new percept: positions, colours, context colours and sizes of visible rows perceived,
+        of rows not visible now but seen before their last perceived reading (new arrays);
+        ids, kinds, velocities and visibility as given.
     """
     positions = np.asarray(percept["positions"], float)
     colours = np.asarray(percept["colours"], float)
@@ -243,10 +266,10 @@ def perceive_with_acuity(
     noisy_sizes = sizes * np.exp(sd_size * z_size)
     seen_sizes = np.where(known, memory.sizes, np.where(peripheral, noisy_sizes, sizes))
 
-    return {
-        **percept,
+    reading = {
         "positions": seen_positions,
         "colours": seen_colours,
         "context_colours": seen_context,
         "sizes": seen_sizes,
     }
+    return {**percept, **memory.stand_in(visible, reading)}
