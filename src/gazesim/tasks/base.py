@@ -24,14 +24,24 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 
-from gazesim.scenarios.schema import Scenario, TaskSpec
+from gazesim.scenarios.schema import AgentSpec, Role, Scenario, TaskSpec
 from gazesim.spaces import AgentSpaces, check_action
 from gazesim.tasks.protocols import TaskNotReady
 from gazesim.tasks.records import NO_GAZE, EpisodeRecord, EpisodeStreams, GazeSample
 from gazesim.tasks.scene import SceneFrame, scene_bodies, scene_frame
 from gazesim.world import World
 
-__all__ = ["Task", "TaskNotReady", "TaskSpec"]
+__all__ = ["Task", "TaskNotReady", "TaskSpec", "check_single_robot"]
+
+
+def check_single_robot(name: str, agent: AgentSpec) -> None:
+    """The checks a single-robot task makes of its one agent: the role ``robot``, and the ideal
+    sight (``perception: acuity`` is a demonstrator–imitator option, refused rather than
+    ignored)."""
+    if agent.role is not Role.ROBOT:
+        raise ValueError(f"agents.{name}.role: expected 'robot'")
+    if agent.perception != "ideal":
+        raise ValueError(f"agents.{name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'")
 
 
 class Task:

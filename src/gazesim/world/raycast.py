@@ -279,6 +279,27 @@ def _cast(
 
 
 @numba.njit(cache=True, nogil=True)
+def _scene(
+    prim_kind: np.ndarray,
+    prim_size: np.ndarray,
+    centres: np.ndarray,
+    rotations: np.ndarray,
+    frame_first: np.ndarray,
+    frame_owner: np.ndarray,
+    frame_centres: np.ndarray,
+    frame_radii: np.ndarray,
+) -> tuple:  # pragma: no cover - compiled
+    """The placed scene as :func:`_cast` reads it: the arguments, then each primitive's world
+    height range (:func:`z_extents`)."""
+    prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
+    z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
+    return (
+        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
+        prim_zlo, prim_zhi,
+    )  # fmt: skip
+
+
+@numba.njit(cache=True, nogil=True)
 def _first_hits(
     starts: np.ndarray,
     ends: np.ndarray,
@@ -294,12 +315,7 @@ def _first_hits(
     hit: np.ndarray,
     fraction: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
-    z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
-    scene = (
-        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
-        prim_zlo, prim_zhi,
-    )  # fmt: skip
+    scene = _scene(prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
     every_frame = np.arange(frame_owner.shape[0])
     for r in range(starts.shape[0]):
         hit[r], fraction[r] = _cast(
@@ -613,12 +629,7 @@ def perceive(
     kinematics(com, quat, velocity, source, offset, positions, velocities)
     eye_pos = np.empty((eye_rows.shape[0], 3))
     kinematics(com, quat, velocity, eye_rows, eye_offset, eye_pos, np.empty((eye_rows.shape[0], 3)))
-    prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
-    z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
-    scene = (
-        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
-        prim_zlo, prim_zhi,
-    )  # fmt: skip
+    scene = _scene(prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
     n_ring = cos_ring.shape[0]
     limit = move * move
     up_share, side_share, ring_scale, reach_past = geometry[0], geometry[1], geometry[2], geometry[3]

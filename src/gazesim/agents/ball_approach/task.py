@@ -27,8 +27,8 @@ from pydantic import BaseModel, ConfigDict, Field
 from gazesim.agents.ball_approach.approach import BallApproachController
 from gazesim.agents.ball_approach.chains import ACTIONS
 from gazesim.agents.ball_approach.scene import DATASET_MOTOR_ERRORS, ball_positions
-from gazesim.scenarios.schema import Role
 from gazesim.tasks import NO_GAZE, EpisodeStreams, GazeSample, Task, TaskSpec
+from gazesim.tasks.base import check_single_robot
 from gazesim.tasks.registry import register_task
 
 __all__ = ["BallApproachSpec", "BallApproachTask", "NetworkSpec"]
@@ -92,12 +92,7 @@ class BallApproachTask(Task):
         if list(scenario.agents) != [world.wheeled_robot.name]:
             raise ValueError(f"agents: one agent, the wheeled robot '{world.wheeled_robot.name}'")
         (agent,) = scenario.agents.values()
-        if agent.role is not Role.ROBOT:
-            raise ValueError(f"agents.{world.wheeled_robot.name}.role: expected 'robot'")
-        if agent.perception != "ideal":
-            raise ValueError(
-                f"agents.{world.wheeled_robot.name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'"
-            )
+        check_single_robot(world.wheeled_robot.name, agent)
         try:
             scenario.task.positions()
         except ValueError as exc:

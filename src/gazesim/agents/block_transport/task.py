@@ -21,8 +21,8 @@ import numpy as np
 from gymnasium import spaces
 from pydantic import Field
 
-from gazesim.scenarios.schema import Role
 from gazesim.tasks import NO_GAZE, EpisodeStreams, GazeSample, Task, TaskNotReady, TaskSpec
+from gazesim.tasks.base import check_single_robot
 from gazesim.tasks.registry import register_task
 
 __all__ = ["BlockTransportSpec", "BlockTransportTask", "ModelMissing"]
@@ -71,10 +71,7 @@ class BlockTransportTask(Task):
         if list(scenario.agents) != names or len(names) != 1:
             raise ValueError(f"agents: one agent, the humanoid of world.humanoids (have {names})")
         ((name, agent),) = scenario.agents.items()
-        if agent.role is not Role.ROBOT:
-            raise ValueError(f"agents.{name}.role: expected 'robot'")
-        if agent.perception != "ideal":
-            raise ValueError(f"agents.{name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'")
+        check_single_robot(name, agent)
 
     @classmethod
     def check_runnable(cls, scenario: Any) -> None:

@@ -24,8 +24,8 @@ import numpy as np
 from gymnasium import spaces
 from pydantic import Field
 
-from gazesim.scenarios.schema import Role
 from gazesim.tasks import NO_GAZE, EpisodeStreams, GazeSample, Task, TaskSpec
+from gazesim.tasks.base import check_single_robot
 from gazesim.tasks.registry import register_task
 
 __all__ = ["PHASES", "VisualSearchSpec", "VisualSearchTask"]
@@ -72,10 +72,7 @@ class VisualSearchTask(Task):
         if len(scenario.agents) != 1 or list(scenario.agents) != names[:1] or len(names) != 1:
             raise ValueError(f"agents: one agent, the humanoid of world.humanoids (have {names})")
         ((name, agent),) = scenario.agents.items()
-        if agent.role is not Role.ROBOT:
-            raise ValueError(f"agents.{name}.role: expected 'robot'")
-        if agent.perception != "ideal":
-            raise ValueError(f"agents.{name}.perception: 'acuity' is a demonstrator–imitator option; expected 'ideal'")
+        check_single_robot(name, agent)
         toys = {t.id for t in world.toys}
         for target in scenario.task.targets:
             if target not in toys:
