@@ -12,7 +12,7 @@ then one line per claim (``"name": "claim.<k>"``, ``"value"``: 1 holds, 0 does n
 claims as a Markdown table on stderr.
 
 Usage: ``python benchmarks/bench_conditions.py [--scenario NAME] [--seeds 50] [--workers 2]
-[--out DIR] [--physics-hz HZ] [--solver-iterations N]``
+[--out DIR] [--physics-hz HZ] [--solver-iterations N] [--set PATH=VALUE ...]``
 (about 4 s a run on one core; 200 runs).
 """
 
@@ -25,11 +25,14 @@ import tempfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+import yaml
+
 from gazesim.agents.interaction.chance import chance_levels
 from gazesim.agents.interaction.claims import claims, run_measures
 from gazesim.analysis import bootstrap_ci, load_runs
 from gazesim.runner import run_one
 from gazesim.scenarios import apply_overrides, load_scenario, resolve
+from gazesim.sweep.paths import nested_overrides
 
 CONDITIONS = ("gaze", "low-gain", "no-gaze", "scan")
 MEASURES = {
@@ -47,10 +50,10 @@ MEASURES = {
 
 
 def _one(job: tuple[str, str, int, str, dict]) -> str:
-    scenario, condition, seed, out, world = job
+    scenario, condition, seed, out, settings = job
     base = load_scenario(scenario)
-    if world:  # a physics trial: the same scenario with other engine settings
-        base = apply_overrides(base, {"world": world})
+    if settings:  # a trial: the same scenario with other settings (engine, perception, ...)
+        base = apply_overrides(base, nested_overrides(settings, base.model_dump(mode="json")))
     result = run_one(resolve(base, condition, seed), Path(out), record=False)
     return f"{condition} s{seed}: {result.headline}"
 
@@ -65,18 +68,31 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=None, help="keep the run folders here")
     parser.add_argument("--physics-hz", type=int, default=None, help="another physics rate (a trial)")
     parser.add_argument("--solver-iterations", type=int, default=None, help="other solver iterations (a trial)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="PATH=VALUE",
+        help="a scenario setting by its dotted path, the value read as YAML "
+        "(e.g. agents.imitator.perception=acuity); repeatable",
+    )
     args = parser.parse_args()
     scenario = load_scenario(args.scenario)
     conditions = args.conditions or scenario.condition_names()
-    world = {
-        k: v
+    settings = {
+        f"world.{k}": v
         for k, v in (("physics_hz", args.physics_hz), ("solver_iterations", args.solver_iterations))
         if v is not None
     }
+    for item in args.set:
+        path, sep, value = item.partition("=")
+        if not sep or not path:
+            parser.error(f"--set {item!r}: expected PATH=VALUE")
+        settings[path] = yaml.safe_load(value)
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp)
         jobs = [
-            (args.scenario, c, s, str(out), world)
+            (args.scenario, c, s, str(out), settings)
             for c in conditions
             for s in range(args.first_seed, args.first_seed + args.seeds)
         ]

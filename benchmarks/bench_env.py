@@ -16,8 +16,9 @@ attention, motor control, observations, infos and the two policies), the same lo
 ``sight: rays`` as the peer of the analytic sight, and a whole
 ``gazesim run`` of that episode. With ``--imitators`` it also runs the crowded tables, each
 against its own physics-only replay (``env_ratio_to_physics_N_imitators``), the cost of
-one more imitator (``env_cost_per_extra_imitator``) and the share of it that is its own physics
-and motor control (``env_physics_cost_per_extra_imitator``, the same slope over the replays).
+one more imitator (``env_cost_per_extra_imitator``), the share of it that is its own physics
+and motor control (``env_physics_cost_per_extra_imitator``, the same slope over the replays) and
+each table's perception per tick (``env_perception_us_per_tick_N_imitators``).
 
 Usage: ``python benchmarks/bench_env.py [--repeats N] [--imitators 1 2 4 8] [--physics-hz HZ]``
 """
@@ -250,12 +251,14 @@ def crowded_rates(counts: list[int], repeats: int) -> None:
     per_tick, per_tick_physics = [], []
     scenarios = {n: crowded(n) for n in counts}
     runs: dict[int, list[tuple[float, float, float]]] = {n: [] for n in counts}
+    sight: dict[int, list[float]] = {n: [] for n in counts}
     for _ in range(repeats):
         for n in counts:
-            with Tape() as tape:
+            with Tape() as tape, PerceptionClock() as clock:
                 wall, simulated, ticks = env_loop(scenarios[n], tape=tape)
             p_wall, p_sim, _ = physics_only(tape, ticks, scenarios[n])
             runs[n].append((simulated / wall, p_sim / p_wall, 1000 * wall / ticks))
+            sight[n].append(1e6 * clock.seconds / clock.calls)
     for n in counts:
         scenario = scenarios[n]
         rates = [r for r, _, _ in runs[n]]
@@ -269,6 +272,7 @@ def crowded_rates(counts: list[int], repeats: int) -> None:
             statistics.median(ratios),
             "env rate / physics-only rate (median of pairs)",
         )
+        emit(f"env_perception_us_per_tick_{n}_imitators", statistics.median(sight[n]), "us per perceive_many call")
         per_tick.append(statistics.median(ticks_ms))
         per_tick_physics.append(1000 / (scenario.world.control_hz * statistics.median(physics)))
     if len(counts) > 1:
