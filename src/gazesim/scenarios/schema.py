@@ -189,6 +189,13 @@ class AgentSpec(_Strict):
         description="gaze_estimate 'head': standard deviation of the perceived gaze direction, "
         "degrees per axis (people judge another's gaze to a few degrees)",
     )
+    gaze_filter_s: float = Field(
+        default=0.0,
+        ge=0.0,
+        le=5.0,
+        description="gaze_estimate 'head': time constant of the observer's running average of its "
+        "readings while the head stays in view, seconds (0: each tick's reading alone; an input)",
+    )
     perception: Literal["ideal", "acuity"] = Field(
         default="ideal",
         description="how the agent reads what it sees: 'ideal', every visible stimulus exactly (the paper's "

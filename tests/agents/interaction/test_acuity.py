@@ -243,12 +243,12 @@ def test_acuity_draws_nothing_from_the_gaze_reading_stream(monkeypatch):
     read = gaze_reading.read_partner_gaze
     readings = []
 
-    def checked(world, partner, visible, sigma, rng):
+    def checked(world, partner, visible, sigma, rng, **kwargs):
         if visible:
             assert rng.bit_generator.state == expected.bit_generator.state
             expected.normal(0.0, 1.0, 2)
             readings.append(partner)
-        return read(world, partner, visible, sigma, rng)
+        return read(world, partner, visible, sigma, rng, **kwargs)
 
     monkeypatch.setattr("gazesim.agents.interaction.task.read_partner_gaze", checked)
     for _ in run_short(agents=agents):

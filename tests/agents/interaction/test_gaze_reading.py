@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from gazesim import env as gazesim_env
-from gazesim.agents.interaction.gaze_reading import REACH_M, perturbed_direction, read_partner_gaze
+from gazesim.agents.interaction.gaze_reading import REACH_M, GazeSmoothing, perturbed_direction, read_partner_gaze
 
 unit_vectors = st.tuples(*(st.floats(-1, 1) for _ in range(3))).filter(lambda v: np.linalg.norm(v) > 0.1)
 
@@ -67,3 +67,35 @@ def test_the_referred_location_is_where_the_partners_eye_points(sight):
     away = world.first_hit("demonstrator", eye, eye + REACH_M * np.array([0.0, 0.0, 1.0]))
     assert away is None  # looking at the sky meets nothing
     env.close()
+
+
+def test_smoothing_moves_its_estimate_a_share_of_the_way_and_starts_again_after_a_reset():
+    smoothing = GazeSmoothing(tau_s=1.0, dt=math.log(2.0))  # weight 1 - exp(-ln 2) = 0.5
+    assert smoothing.weight == pytest.approx(0.5)
+    assert np.allclose(smoothing.update(np.array([1.0, 0.0, 0.0])), [1.0, 0.0, 0.0])
+    half = smoothing.update(np.array([0.0, 1.0, 0.0]))  # halfway, renormalised
+    assert np.allclose(half, [math.sqrt(0.5), math.sqrt(0.5), 0.0])
+    smoothing.reset()
+    assert np.allclose(smoothing.update(np.array([0.0, 0.0, 1.0])), [0.0, 0.0, 1.0])
+    with pytest.raises(ValueError, match="tau_s=0"):
+        GazeSmoothing(tau_s=0.0, dt=0.025)
+
+
+@pytest.mark.parametrize("tau_s", [0.1, 0.25, 0.5])
+def test_smoothing_cuts_the_readings_scatter_as_an_exponential_average_does(tau_s):
+    """Readings of a fixed direction with 3 deg of noise: the smoothed estimate scatters by about
+    sqrt(w / (2 - w)) of the raw readings' scatter (the stationary variance of an exponential
+    average of weight w), against the raw readings as the contrast."""
+    dt, sigma = 0.025, math.radians(3.0)
+    d = np.array([1.0, 0.0, 0.0])
+    rng = np.random.default_rng(7)
+    smoothing = GazeSmoothing(tau_s, dt)
+    raw, smooth = [], []
+    for _ in range(6000):
+        seen = perturbed_direction(d, sigma, rng)
+        raw.append(math.acos(min(1.0, float(seen @ d))))
+        smooth.append(math.acos(min(1.0, float(smoothing.update(seen) @ d))))
+    w = smoothing.weight
+    ratio = math.sqrt(np.mean(np.square(smooth[500:])) / np.mean(np.square(raw[500:])))
+    assert ratio == pytest.approx(math.sqrt(w / (2.0 - w)), rel=0.15)
+    assert ratio < 0.6

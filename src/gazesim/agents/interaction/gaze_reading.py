@@ -6,8 +6,11 @@ partner's previous attention winner, as an exact point, whether or not its head 
 ``gaze_estimate: head`` is what an observer can have instead: while the partner's head is
 visible to it, the direction the partner's eye points (its head's forward axis, which lags
 its attention as the neck turns), perceived with angular noise, followed into the scene to the
-first surface it meets; that point is the referred location. Nothing is filtered: each tick's
-reading stands alone.
+first surface it meets; that point is the referred location. By default nothing is filtered:
+each tick's reading stands alone. With ``gaze_filter_s`` > 0 the observer integrates its
+readings over time (:class:`GazeSmoothing`): the direction it follows is an exponential average
+of the readings while the head stays in view, which cuts the noise by averaging and, by the
+same token, trails a turn of the partner's eyes by about that time constant (a lag).
 
 People judge the direction of another's gaze to a few degrees: the just-noticeable deviation
 of a looker's gaze from the observer's face is about 1–3° at 1–2 m (Gibson & Pick 1963;
@@ -23,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["GAZE_NOISE_DEG", "REACH_M", "perturbed_direction", "read_partner_gaze"]
+__all__ = ["GAZE_NOISE_DEG", "REACH_M", "GazeSmoothing", "perturbed_direction", "read_partner_gaze"]
 
 GAZE_NOISE_DEG = 3.0
 """Default standard deviation of the perceived gaze direction, degrees per axis."""
@@ -59,15 +62,51 @@ def perturbed_direction(direction: np.ndarray, sigma_rad: float, rng: np.random.
     return d / np.linalg.norm(d)
 
 
+class GazeSmoothing:
+    """An observer's running estimate of its partner's gaze direction: each reading moves it a
+    share ``1 - exp(-dt / tau_s)`` of the way (an exponential average of time constant
+    ``tau_s`` at control period ``dt``); it starts again from the first reading after the head
+    was out of view."""
+
+    def __init__(self, tau_s: float, dt: float) -> None:
+        if tau_s <= 0 or dt <= 0:
+            raise ValueError(f"tau_s={tau_s}, dt={dt}: expected positive times")
+        self.weight = 1.0 - math.exp(-dt / tau_s)
+        self.direction: np.ndarray | None = None
+
+    def update(self, reading: np.ndarray) -> np.ndarray:
+        """The estimate after one more reading (a unit vector)."""
+        if self.direction is None:
+            estimate = np.asarray(reading, dtype=float)
+        else:
+            estimate = (1.0 - self.weight) * self.direction + self.weight * np.asarray(reading, dtype=float)
+        self.direction = estimate / np.linalg.norm(estimate)
+        return self.direction
+
+    def reset(self) -> None:
+        """The head went out of view: the next reading starts the estimate again."""
+        self.direction = None
+
+
 def read_partner_gaze(
-    world: Any, partner: str, head_visible: bool, sigma_deg: float, rng: np.random.Generator
+    world: Any,
+    partner: str,
+    head_visible: bool,
+    sigma_deg: float,
+    rng: np.random.Generator,
+    *,
+    smoothing: GazeSmoothing | None = None,
 ) -> np.ndarray | None:
     """Where the observer sees ``partner`` look: the first surface along its eye's forward
-    axis, perceived with ``sigma_deg`` of angular noise; None when its head is out of view or
-    the gaze meets nothing within :data:`REACH_M`. The noise is drawn only while the head is
-    in view."""
+    axis, perceived with ``sigma_deg`` of angular noise (and averaged over time by
+    ``smoothing``, if given); None when its head is out of view or the gaze meets nothing
+    within :data:`REACH_M`. The noise is drawn only while the head is in view."""
     if not head_visible:
+        if smoothing is not None:
+            smoothing.reset()
         return None
     eye, forward = world.humanoid(partner).eye_pose()
     seen = perturbed_direction(forward, math.radians(sigma_deg), rng)
+    if smoothing is not None:
+        seen = smoothing.update(seen)
     return world.first_hit(partner, eye, eye + REACH_M * seen)

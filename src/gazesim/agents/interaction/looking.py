@@ -15,6 +15,7 @@ import numba
 import numpy as np
 
 from gazesim.agents.interaction.acuity import FovealMemory
+from gazesim.agents.interaction.gaze_reading import GazeSmoothing
 from gazesim.agents.motor import MotorController, MotorStatus
 from gazesim.attention import AttentionSystem, Fixation, Stimuli, TopDown
 from gazesim.scenarios.schema import AcuitySpec
@@ -41,6 +42,8 @@ class AgentState:
     gaze_estimate: str = "oracle"
     gaze_noise_deg: float = 3.0
     gaze_rng: np.random.Generator | None = None
+    gaze_filter_s: float = 0.0
+    gaze_smoothing: GazeSmoothing | None = None  # gaze_filter_s > 0: the running estimate
     partner_point: np.ndarray | None = None
     acuity: AcuitySpec | None = None  # None: the ideal sight
     acuity_rng: np.random.Generator | None = None

@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from gazesim.agents.interaction import results
 from gazesim.agents.interaction.acuity import FovealMemory, perceive_with_acuity
-from gazesim.agents.interaction.gaze_reading import read_partner_gaze
+from gazesim.agents.interaction.gaze_reading import GazeSmoothing, read_partner_gaze
 from gazesim.agents.interaction.looking import AgentState, gaze_sample, top_down
 from gazesim.agents.interaction.program import (
     TaskProgram,
@@ -112,6 +112,7 @@ class InteractionTask(Task):
                 own_hands=own_hands,
                 gaze_estimate=spec.gaze_estimate,
                 gaze_noise_deg=spec.gaze_noise_deg,
+                gaze_filter_s=spec.gaze_filter_s,
                 acuity=spec.acuity if spec.perception == "acuity" else None,
             )
         self._scene_layout = {o: world.position(o).copy() for o in self.objects}
@@ -152,6 +153,9 @@ class InteractionTask(Task):
             state.new_events, state.actions, state.failed_grasps = [], [], 0
             state.place_target, state.seen_events = None, 0
             state.gaze_rng, state.partner_point = streams.perception[name], None
+            state.gaze_smoothing = (
+                GazeSmoothing(state.gaze_filter_s, 1.0 / self.hz) if state.gaze_filter_s > 0 else None
+            )
             if state.acuity is not None:
                 state.acuity_rng = streams.acuity[name]
                 state.foveal = FovealMemory(len(state.spaces.stimuli))
@@ -369,7 +373,9 @@ class InteractionTask(Task):
             assert state.gaze_rng is not None
             head = stimuli.ids.index(state.partner)
             visible = bool(stimuli.visible[head])
-            return read_partner_gaze(world, state.partner, visible, state.gaze_noise_deg, state.gaze_rng)
+            return read_partner_gaze(
+                world, state.partner, visible, state.gaze_noise_deg, state.gaze_rng, smoothing=state.gaze_smoothing
+            )
         fix = self.agents[state.partner].fixation
         return fix.point if fix is not None and fix.index >= 0 else None
 
