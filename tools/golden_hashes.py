@@ -1,4 +1,8 @@
-"""SHA-256 of timeline.parquet and fixations.parquet for the built-in scenarios.
+"""SHA-256 of the tables in timeline.parquet and fixations.parquet for the built-in scenarios.
+
+Each digest is of a file's content, its columns' names, types and every value (floats
+exactly, by their shortest round-trip form), not of its bytes, which carry the writing
+library's version.
 
 Used to show that a refactoring keeps behaviour exactly: record the hashes before the change,
 compare after it. Physics or attention changes move them on purpose.
@@ -14,6 +18,8 @@ import json
 import sys
 import tempfile
 from pathlib import Path
+
+import pyarrow.parquet as pq
 
 from gazesim.runner import run_one
 from gazesim.scenarios import apply_overrides, load_scenario, resolve
@@ -31,6 +37,14 @@ SINGLE_ROBOT: dict[str, dict] = {
 }
 
 
+def _digest(path: Path) -> str:
+    """SHA-256 of a Parquet file's table: its schema without metadata, then its values."""
+    table = pq.read_table(path)
+    schema = table.schema.remove_metadata().to_string()
+    values = json.dumps(table.to_pydict(), sort_keys=False, default=str)
+    return hashlib.sha256(f"{schema}\n{values}".encode()).hexdigest()
+
+
 def _single_robot_runs(tmp: Path) -> dict[str, str]:
     out: dict[str, str] = {}
     for name, overrides in SINGLE_ROBOT.items():
@@ -45,7 +59,7 @@ def _single_robot_runs(tmp: Path) -> dict[str, str]:
         if not result.ok:
             raise SystemExit(f"{name} {condition} s0: {result.headline}")
         for f in FILES:
-            out[f"{name}/{condition}-s0/{f}"] = hashlib.sha256((result.path / f).read_bytes()).hexdigest()
+            out[f"{name}/{condition}-s0/{f}"] = _digest(result.path / f)
         print(f"{name} {condition} s0", file=sys.stderr)
     return out
 
@@ -61,7 +75,7 @@ def hashes() -> dict[str, str]:
                     if not result.ok:
                         raise SystemExit(f"{name} {condition} s{seed}: {result.headline}")
                     for f in FILES:
-                        digest = hashlib.sha256((result.path / f).read_bytes()).hexdigest()
+                        digest = _digest(result.path / f)
                         out[f"{name}/{condition}-s{seed}/{f}"] = digest
                     print(f"{name} {condition} s{seed}", file=sys.stderr)
         out.update(_single_robot_runs(Path(tmp)))
