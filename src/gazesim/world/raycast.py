@@ -698,7 +698,12 @@ def perceive(
                     )
                     occluders[a, j, m] = prim_uid[k] if k >= 0 else -1
                     if k >= 0 and prim_uid[k] == target_uid[u] and prim_link[k] == target_link[u]:
+                        # seen: its other rays change nothing (the occluders are read only for
+                        # a stimulus none of its rays saw), so they are not cast
                         seen = True
+                        for rest in range(m + 1, 3):
+                            occluders[a, j, rest] = -1
+                        break
             else:
                 for m in range(3):
                     occluders[a, j, m] = -1
