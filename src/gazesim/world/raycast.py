@@ -610,9 +610,10 @@ def perceive(
     ``state`` holds the pose rows (centre of mass, quaternion, linear velocity); the
     primitives are placed from the rows ``frame_rows`` of their frames, the stimuli's
     ``positions`` and ``velocities`` (of the union) and the eyes from theirs. Writes
-    ``positions``, ``velocities``, ``visible``, ``occluders`` and the context memory, and
-    each agent's own rows of them: ``seen_positions[a, j]``, ``seen_velocities[a, j]`` and
-    ``seen_context[a, j]`` for its stimulus j (the union's row ``rows[a, j]``)."""
+    ``positions``, ``velocities``, ``visible``, ``occluders`` (what each occlusion ray met;
+    for a stimulus seen, -1 past the ray that saw it, which ends its rays) and the context
+    memory, and each agent's own rows of them: ``seen_positions[a, j]``, ``seen_velocities[a,
+    j]`` and ``seen_context[a, j]`` for its stimulus j (the union's row ``rows[a, j]``)."""
     com = np.ascontiguousarray(state[:, :3])
     quat = np.ascontiguousarray(state[:, 3:7])
     velocity = np.ascontiguousarray(state[:, 7:])
