@@ -196,6 +196,13 @@ class AgentSpec(_Strict):
         description="gaze_estimate 'head': time constant of the observer's running average of its "
         "readings while the head stays in view, seconds (0: each tick's reading alone; an input)",
     )
+    gaze_referent: Literal["stimulus", "stack"] = Field(
+        default="stimulus",
+        description="what an agent with gaze_signal takes its partner's gaze point to refer to: "
+        "'stimulus', the stimulus nearest the point (within 6 cm); 'stack', that stimulus or, when it is "
+        "an object resting inside the rim of a larger object it sees, the outermost such object (a look "
+        "at nested cups refers to the stack, which is grasped by its outer cup)",
+    )
     perception: Literal["ideal", "acuity"] = Field(
         default="ideal",
         description="how the agent reads what it sees: 'ideal', every visible stimulus exactly (the paper's "

@@ -8,6 +8,7 @@ own policy's ``look`` as a task cue — and turns its head to the winner.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -17,12 +18,12 @@ import numpy as np
 from gazesim.agents.interaction.acuity import FovealMemory
 from gazesim.agents.interaction.gaze_reading import GazeSmoothing
 from gazesim.agents.motor import MotorController, MotorStatus
-from gazesim.attention import AttentionSystem, Fixation, Stimuli, TopDown
+from gazesim.attention import AttentionSystem, Fixation, Stimuli, StimulusKind, TopDown
 from gazesim.scenarios.schema import AcuitySpec
 from gazesim.spaces import AgentSpaces, Command
 from gazesim.tasks import NO_GAZE, GazeSample
 
-__all__ = ["AgentState", "GAZE_MATCH_RADIUS", "UTTERANCE_CUE_S", "gaze_sample", "top_down"]
+__all__ = ["AgentState", "GAZE_MATCH_RADIUS", "UTTERANCE_CUE_S", "gaze_sample", "stack_of", "top_down"]
 
 GAZE_MATCH_RADIUS = 0.06  # m: the partner's gaze point refers to a stimulus this close
 UTTERANCE_CUE_S = 1.5  # s: how long a named object stays a verbal top-down cue
@@ -44,6 +45,7 @@ class AgentState:
     gaze_rng: np.random.Generator | None = None
     gaze_filter_s: float = 0.0
     gaze_smoothing: GazeSmoothing | None = None  # gaze_filter_s > 0: the running estimate
+    gaze_referent: str = "stimulus"
     partner_point: np.ndarray | None = None
     acuity: AcuitySpec | None = None  # None: the ideal sight
     acuity_rng: np.random.Generator | None = None
@@ -92,22 +94,47 @@ def _nearest(positions: np.ndarray, point: np.ndarray, radius: float) -> int | N
     return best if distances[best] <= radius else None
 
 
+def stack_of(i: int, stimuli: Stimuli) -> int:
+    """The outermost object of the stack holding stimulus ``i``: among the visible objects whose
+    rim (half their size, horizontally) encloses the one before, the largest, repeatedly; ``i``
+    itself when it is not an object or no larger visible object encloses it."""
+    kinds, sizes, positions, visible = stimuli.kinds, stimuli.sizes, stimuli.positions, stimuli.visible
+    if kinds[i] != StimulusKind.OBJECT:
+        return i
+    outer = i
+    while True:
+        around = [
+            j
+            for j in range(len(sizes))
+            if kinds[j] == StimulusKind.OBJECT
+            and visible[j]
+            and sizes[j] > sizes[outer]
+            and math.hypot(*(positions[j][:2] - positions[outer][:2])) < 0.5 * sizes[j]
+        ]
+        if not around:
+            return outer
+        outer = max(around, key=lambda j: float(sizes[j]))
+
+
 def top_down(
     name: str,
     state: AgentState,
     partner_point: np.ndarray | None,
-    ids: tuple[str, ...],
-    positions: np.ndarray,
+    stimuli: Stimuli,
     utterances: list[tuple[float, str, str]],
     t: float,
 ) -> TopDown:
     """The agent's top-down cues this tick: the stimulus nearest the point the partner looks at
     (``partner_point``: its previous tick's gaze, or what the agent reads from its head; see
-    :mod:`.gaze_reading`) when the condition gives it, an object named in the last
+    :mod:`.gaze_reading`) when the condition gives it — with ``gaze_referent: stack``, the stack
+    holding that stimulus (:func:`stack_of`) — an object named in the last
     :data:`UTTERANCE_CUE_S` by someone else, and its own task cue."""
+    ids = stimuli.ids
     gaze_index = None
     if state.gaze_signal and partner_point is not None:
-        gaze_index = _nearest(positions, partner_point, GAZE_MATCH_RADIUS)
+        gaze_index = _nearest(stimuli.positions, partner_point, GAZE_MATCH_RADIUS)
+        if gaze_index is not None and state.gaze_referent == "stack":
+            gaze_index = stack_of(gaze_index, stimuli)
     named = None
     for said_t, who, obj in reversed(utterances):
         if who != name and t - said_t <= UTTERANCE_CUE_S and obj in ids:

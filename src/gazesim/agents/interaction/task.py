@@ -113,6 +113,7 @@ class InteractionTask(Task):
                 gaze_estimate=spec.gaze_estimate,
                 gaze_noise_deg=spec.gaze_noise_deg,
                 gaze_filter_s=spec.gaze_filter_s,
+                gaze_referent=spec.gaze_referent,
                 acuity=spec.acuity if spec.perception == "acuity" else None,
             )
         self._scene_layout = {o: world.position(o).copy() for o in self.objects}
@@ -345,7 +346,7 @@ class InteractionTask(Task):
             state.percept = percept
             stimuli = Stimuli.trusted(*[percept[k] for k in Stimuli.FIELDS])  # FIELDS: trusted's order
             state.partner_point = self._partner_gaze(world, state, stimuli)
-            cues = top_down(name, state, state.partner_point, stimuli.ids, stimuli.positions, self.utterances, t)
+            cues = top_down(name, state, state.partner_point, stimuli, self.utterances, t)
             fix = state.attention.step(stimuli, t, top_down=cues)
             fixations[name] = fix
             if fix.index >= 0:
