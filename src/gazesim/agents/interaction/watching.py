@@ -197,6 +197,7 @@ class Watcher:
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
         self._settled: tuple[str, bytes, float] | None = None  # an input _learn need not present again
+        self._previous: tuple[np.ndarray, np.ndarray] | None = None  # the last tick's colours and sizes
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
         """Take one tick of observation (the imitator's own fixation included)."""
@@ -206,7 +207,10 @@ class Watcher:
             self.dwell[fixated] = self.dwell.get(fixated, 0.0) + dt
             if int(obs["kinds"][fixation]) == StimulusKind.OBJECT:
                 self.ever_fixated.add(fixated)
-                self._learn(obs["colours"][fixation], float(obs["sizes"][fixation]))
+                colour, size = obs["colours"][fixation], float(obs["sizes"][fixation])
+                if self._stable(fixation, colour, size):
+                    self._learn(colour, size)
+        self._previous = (np.array(obs["colours"]), np.array(obs["sizes"]))
         visible = obs["visible"].astype(bool)
         positions, velocities = self.percepts.update(t, obs["positions"], obs["velocities"], visible)
         event = self.detector.update(t, positions, velocities, visible, obs["sizes"])
@@ -223,6 +227,15 @@ class Watcher:
             carried, self.detector.carried = self.detector.carried, []
             positions, _ = self.percepts.update(t, obs["positions"], obs["velocities"], obs["visible"].astype(bool))
             self._close_segment(t, {**obs, "positions": positions}, carried)
+
+    def _stable(self, row: int, colour: np.ndarray, size: float) -> bool:
+        """Whether stimulus ``row``'s reading is the one it had on the tick before (the first
+        tick's readings count as stable). The categorical memory learns only stable readings:
+        under acuity a foveal reading is (it is kept while the stimulus stays in view) and a
+        peripheral one, with fresh noise each tick, is not; under the ideal sight every reading
+        is, so the memory learns as it would without this test."""
+        before = self._previous
+        return before is None or (float(before[1][row]) == size and np.array_equal(before[0][row], colour))
 
     def _learn(self, colour: np.ndarray, size: float) -> None:
         """Present a fixated object to the categorical memory.
