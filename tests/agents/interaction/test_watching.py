@@ -602,3 +602,45 @@ def test_a_cup_joins_the_carry_while_the_other_hand_is_unknown():
     velocities[CUP1] = velocities[CUP2]
     detector.update(1.25, positions, velocities, seen, SIZES)
     assert detector.carried == [CUP2, CUP1]
+
+
+# (f) readings under acuity: only a stable one is learned -----------------------------------
+
+
+def _noisy(demo: Demo, row: int, rng: np.random.Generator, ticks: set[int]) -> Demo:
+    """``demo`` with a fresh colour reading of ``row`` on each of ``ticks`` (a peripheral draw)."""
+    for k, (_, obs) in enumerate(demo.ticks):
+        if k in ticks:
+            colours = obs["colours"].copy()
+            colours[row] = np.clip(COLOURS[row] + rng.normal(0.0, 0.2, 3), 0.0, 1.0)
+            obs["colours"] = colours
+    return demo
+
+
+def test_a_reading_renewed_every_tick_is_never_learned():
+    demo = Demo()
+    demo.idle(1)  # the first tick's readings count as stable: nothing is fixated on it
+    demo.idle(20, look="cup1")
+    watcher = watch(_noisy(demo, CUP1, np.random.default_rng(0), set(range(21))))
+    assert len(watcher.memory) == 0  # fixated on 20 ticks, never the same reading twice
+
+
+def test_a_fixation_is_learned_from_its_first_stable_reading():
+    # the first three ticks of the fixation are peripheral draws; from tick 3 the reading holds
+    demo = Demo()
+    demo.idle(1)
+    demo.idle(10, look="cup1")
+    watcher = watch(_noisy(demo, CUP1, np.random.default_rng(1), {0, 1, 2, 3}))
+    assert len(watcher.memory) == 1
+    assert watcher.memory.classify(object_features(COLOURS[CUP1], SIZES[CUP1])) == 0
+
+
+def test_stable_readings_learn_what_every_reading_learns_under_the_ideal_sight():
+    demo = seriation((watched("cup1", "cup2"), watched("cup2", "cup3"), watched("cup3", "cup4")))
+    watcher = watch(demo)
+    every = Watcher(STIMULI, KINDS, "demonstrator", vigilance=0.9)
+    for _, obs in demo.ticks:  # what learning every fixated reading gives
+        i = int(obs["fixation"]) - 1
+        if i >= 0 and KINDS[i] == 0:
+            every.memory.learn(object_features(obs["colours"][i].astype(float), float(obs["sizes"][i])))
+    assert np.array_equal(watcher.memory.weights, every.memory.weights)
