@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from gazesim.agents.interaction.imitator import ImitatorPolicy
+from gazesim.agents.interaction.watching import StableReadings
 from gazesim.scenarios.schema import Stage
 from gazesim.spaces import StimulusKind, build_spaces
 
@@ -21,7 +22,13 @@ def policy() -> ImitatorPolicy:
         table_half=(0.35, 0.6), attend_timeout_s=0.5,
     )  # fmt: skip
     p.reset()
+    p.stable = StableReadings([0, 1, 2])
     return p
+
+
+def note(p: ImitatorPolicy, obs: dict) -> None:
+    assert p.stable is not None
+    p.stable.update(obs["colours"], obs["sizes"], obs["visible"])
 
 
 def observation(rng: np.random.Generator, noisy: set[int]) -> dict:
@@ -38,13 +45,13 @@ def observation(rng: np.random.Generator, noisy: set[int]) -> dict:
 
 def test_an_object_read_only_peripherally_is_looked_at_then_given_up_after_the_timeout():
     p, rng = policy(), np.random.default_rng(0)
-    looks = []
+    looks: list[str | None] = []
     for k in range(30):  # 0.75 s, cup1 never read stably
         p.t = 0.025 * k
         obs = observation(rng, {0})
-        p._note_readings(obs)
+        note(p, obs)
         looks.append(p._parse(obs))
-    assert set(p.readings) == {1, 2}
+    assert set(p.stable.readings) == {1, 2}
     assert looks[:20] == ["cup1"] * 20 and looks[20] is None  # looked for at most attend_timeout_s (0.5 s)
     assert looks[-1] is None and p.unparsed == {0}
 
@@ -54,10 +61,10 @@ def test_parsing_ends_once_every_object_is_read_stably_and_keeps_that_reading():
     for k, noisy in enumerate([{0}, {0}, {0}, set(), set()]):  # the eye lands on cup1 at tick 3
         p.t = 0.025 * k
         obs = observation(rng, noisy)
-        p._note_readings(obs)
+        note(p, obs)
         look = p._parse(obs)
-    assert look is None and set(p.readings) == {0, 1, 2}
+    assert look is None and set(p.stable.readings) == {0, 1, 2}
     later = observation(rng, {0})  # cup1 seen peripherally again: its stable reading stands
-    p._note_readings(later)
-    assert np.array_equal(p.readings[0][0], COLOURS[0])
+    note(p, later)
+    assert np.array_equal(p.stable.readings[0][0], COLOURS[0])
     assert np.allclose(p._reading(later, 0)[:3], COLOURS[0])

@@ -22,6 +22,7 @@ from gazesim.agents.interaction.watching import (
     PerceptMemory,
     Segment,
     Watcher,
+    mean_positions,
     object_features,
 )
 from gazesim.attention import Fixation, StimulusKind
@@ -644,3 +645,124 @@ def test_stable_readings_learn_what_every_reading_learns_under_the_ideal_sight()
         if i >= 0 and KINDS[i] == 0:
             every.memory.learn(object_features(obs["colours"][i].astype(float), float(obs["sizes"][i])))
     assert np.array_equal(watcher.memory.weights, every.memory.weights)
+
+
+# (g) no action where nothing moved; sizes from stable readings ------------------------------
+
+
+def _jostle(demo: Demo, cup: int, offset: float, *, lift: float = 0.0) -> None:
+    """Right after the last release, ``cup`` (resting where it was put) knocked ``offset`` m
+    sideways by the withdrawing hand, raised ``lift`` m on the way, then at rest again."""
+    start = demo.positions.copy()
+    for k in range(4):
+        new = demo.positions.copy()
+        f = (k + 1) / 4
+        new[cup] = start[cup] + np.array([offset * f, 0.0, lift * np.sin(np.pi * f)])
+        new[RIGHT] = start[cup] + np.array([0.05, 0.0, 0.05])  # the hand beside it
+        demo.tick(new, "cup2")
+    demo.idle(REST, look="cup2")
+
+
+@pytest.mark.parametrize(
+    ("offset", "lift", "segments"),
+    [
+        (0.012, 0.0, 1),  # knocked 1.2 cm and never raised: a jostle, no action
+        (0.019, 0.0, 1),
+        (0.030, 0.0, 2),  # 3 cm: a push
+        (0.012, 0.1, 2),  # raised 3 cm above where the grasp saw it (more than LIFT): a carry
+    ],
+)
+def test_an_object_knocked_less_than_jostle_and_never_lifted_is_no_action(offset, lift, segments):
+    demo = Demo()
+    demo.idle(3)
+    demo.step([CUP1], CUP2, look="cup1")
+    _jostle(demo, CUP2, offset, lift=lift)
+    found = watch(demo).segments
+    assert len(found) == segments
+    assert (found[0].acting, found[0].target) == ("cup1", "cup2")
+
+
+def test_the_gaze_during_a_jostle_counts_for_the_next_action():
+    demo = Demo()
+    demo.idle(3)
+    demo.step([CUP1], CUP2, look="cup1")
+    _jostle(demo, CUP2, 0.01)  # 9 ticks on cup2
+    demo.step([CUP2, CUP1], CUP3, look=watched("cup2", "cup3"))
+    first, second = watch(demo).segments
+    assert (second.acting, second.target) == ("cup2", "cup3")
+    assert second.dwell == pytest.approx((9 + STEP) * DT)  # the jostle's 9 ticks on cup2 too
+
+
+def test_the_receiver_is_judged_by_stable_sizes_not_by_a_noisy_one():
+    # cup3 is carried into cup4, which sits inside cup5; from the grasp on, cup4's size is read
+    # peripherally, afresh each tick, and larger than cup5's: its stable reading decides
+    stimuli = (*STIMULI[:4], "cup5", *STIMULI[4:])
+    kinds = np.insert(KINDS, 4, 0)
+    sizes = np.insert(SIZES, 4, 0.108)
+    colours = np.insert(COLOURS, 4, [0.5, 0.0, 0.5], axis=0)
+    home = np.insert(HOME, 4, HOME[CUP4] - [0.0, 0.0, NEST], axis=0)  # cup4 already inside cup5
+    watcher = Watcher(stimuli, kinds, "demonstrator", vigilance=0.9)
+    positions = home.copy()
+    right = 6
+
+    def observe(k: int, new: np.ndarray, size4: float) -> None:
+        nonlocal positions
+        obs = {
+            "positions": new.astype(np.float32),
+            "velocities": ((new - positions) / DT).astype(np.float32),
+            "colours": colours.astype(np.float32),
+            "sizes": np.where(np.arange(len(sizes)) == 3, size4, sizes).astype(np.float32),
+            "kinds": kinds,
+            "visible": np.ones(len(stimuli), np.int8),
+            "fixation": 3,  # cup3
+        }
+        positions = new.copy()
+        watcher.observe(k * DT, DT, obs)
+
+    k = 0
+    for _ in range(3):  # cup4 read stably at its size
+        observe(k, positions, float(sizes[3]))
+        k += 1
+    origin = positions[2].copy()
+    goal = positions[3] + [0.0, 0.0, NEST]
+    for j in range(CARRY):
+        f = (j + 1) / CARRY
+        new = positions.copy()
+        new[2] = origin + (goal - origin) * f + [0.0, 0.0, 0.1 * np.sin(np.pi * f)]
+        new[right] = new[2]
+        observe(k, new, 0.120 + 0.001 * k)  # cup4 now read peripherally, afresh each tick
+        k += 1
+    for _ in range(REST):
+        observe(k, positions, 0.120 + 0.001 * k)
+        k += 1
+    (seg,) = watcher.segments
+    assert (seg.acting, seg.target) == ("cup3", "cup4")
+
+
+def test_mean_positions_averages_each_row_where_known():
+    a = np.array([[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [np.nan] * 3])
+    b = np.array([[2.0, 4.0, 6.0], [np.nan] * 3, [np.nan] * 3])
+    mean = mean_positions([a, b])
+    assert np.array_equal(mean[:2], [[1.0, 2.0, 3.0], [1.0, 1.0, 1.0]])
+    assert np.isnan(mean[2]).all()
+
+
+@pytest.mark.parametrize(
+    ("offsets", "target"),
+    [
+        ([0.02, -0.02, 0.02, -0.02, 0.06], "cup2"),  # 6 cm off on the release tick, 1.2 cm on average
+        ([0.06, 0.06, 0.06, 0.06, 0.06], None),  # 6 cm off throughout: beyond cup2's rim (3.6 cm)
+    ],
+)
+def test_the_receiver_is_judged_by_positions_averaged_over_the_rest(offsets, target):
+    # during the rest that ends the carry cup2's perceived position is drawn afresh each tick
+    demo = Demo()
+    demo.idle(3)
+    demo.step([CUP1], CUP2, look="cup1")
+    for (_, obs), offset in zip(demo.ticks[-REST:], offsets, strict=True):
+        positions = obs["positions"].copy()
+        positions[CUP2] = HOME[CUP2] + [offset, 0.0, 0.0]
+        obs["positions"] = positions
+    (seg,) = watch(demo).segments
+    assert seg.target == target
+    assert seg.landing == pytest.approx((0.0, 0.10), abs=1e-6)  # cup1's own landing, from the release tick

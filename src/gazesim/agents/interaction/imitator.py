@@ -34,7 +34,7 @@ import numpy as np
 
 from gazesim.agents.interaction.demonstrator import PlanExecutor, action, nearer_hand, plan_step
 from gazesim.agents.interaction.program import subassembly_orders
-from gazesim.agents.interaction.watching import LINK_SHARE, Segment, Watcher, object_features
+from gazesim.agents.interaction.watching import LINK_SHARE, Segment, StableReadings, Watcher, object_features
 from gazesim.scenarios.schema import Stage, TaskStep
 from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, StimulusKind
 
@@ -112,10 +112,9 @@ class ImitatorPolicy:
         self.unattended: list[Goal] = []
         self.guessed: list[tuple[str, str]] = []
         self.scanned: set[int] = set()
-        self.readings: dict[int, tuple[np.ndarray, float]] = {}  # each object's last stable reading
+        self.stable: StableReadings | None = None  # each object's last stable reading
         self.unparsed: set[int] = set()  # objects it looked for while parsing and never read stably
         self.parse_since: float | None = None
-        self._previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._last_watched: tuple[float, dict[str, Any]] | None = None
 
     # watching --------------------------------------------------------------------------------
@@ -124,7 +123,9 @@ class ImitatorPolicy:
         self.t = float(info["t"])
         if self.watcher is None:
             self.watcher = Watcher(self.spaces.stimuli, obs["kinds"], self.demonstrator, vigilance=self.vigilance)
-        self._note_readings(obs)
+            self.stable = StableReadings(self.watcher.objects)
+        assert self.stable is not None
+        self.stable.update(obs["colours"], obs["sizes"], obs["visible"])
         part = int(obs["part"])
         if part != Part.IMITATION:
             self.watcher.observe(self.t, self.period, obs)
@@ -183,30 +184,12 @@ class ImitatorPolicy:
         self.executor.start(plan_step(step, hand))
         return self.executor.act(info)
 
-    def _note_readings(self, obs: dict[str, Any]) -> None:
-        """Keep each object's reading when it is stable: seen on this tick and the one before
-        with the same colour and size. Under acuity a foveal reading is stable (kept while the
-        object stays in view) and a peripheral one, with fresh noise each tick, is not; under
-        the ideal sight every reading of an object in view is."""
-        colours, sizes, visible = obs["colours"], obs["sizes"], obs["visible"]
-        before = self._previous
-        if before is not None:
-            for i in range(len(self.spaces.stimuli)):
-                if (
-                    visible[i]
-                    and before[2][i]
-                    and int(obs["kinds"][i]) == StimulusKind.OBJECT
-                    and before[1][i] == sizes[i]
-                    and np.array_equal(before[0][i], colours[i])
-                ):
-                    self.readings[i] = (np.array(colours[i]), float(sizes[i]))
-        self._previous = (np.array(colours), np.array(sizes), np.array(visible))
-
     def _parse(self, obs: dict[str, Any]) -> str | None:
         """Before it plans, the object to look at so that it reads it stably (the scene parsed
         object by object, the attention-framework paper (n.d.), section 5), or None when every
         object it saw has a stable reading or was looked for ``attend_timeout_s`` in vain."""
-        pending = [i for i in self._objects(obs) if i not in self.readings and i not in self.unparsed]
+        assert self.stable is not None
+        pending = [i for i in self._objects(obs) if i not in self.stable.readings and i not in self.unparsed]
         if not pending:
             return None
         self.parse_since = self.t if self.parse_since is None else self.parse_since
@@ -219,7 +202,8 @@ class ImitatorPolicy:
     def _reading(self, obs: dict[str, Any], i: int) -> np.ndarray:
         """The categorical memory's input for object ``i``: its last stable reading, else its
         reading now."""
-        colour, size = self.readings.get(i, (obs["colours"][i], float(obs["sizes"][i])))
+        assert self.stable is not None
+        colour, size = self.stable.readings.get(i, (obs["colours"][i], float(obs["sizes"][i])))
         return object_features(np.asarray(colour, float), size)
 
     def _recover(self) -> list[Segment]:

@@ -23,7 +23,7 @@ import numpy as np
 from gazesim.attention import StimulusKind
 from gazesim.attention.art import FuzzyART
 
-__all__ = ["HandEventDetector", "PerceptMemory", "Segment", "Watcher", "object_features"]
+__all__ = ["HandEventDetector", "PerceptMemory", "Segment", "StableReadings", "Watcher", "object_features"]
 
 MOVING_SPEED = 0.04  # m/s: an object faster than this is moving
 RESTING_SPEED = 0.015  # m/s: slower than this, resting
@@ -32,6 +32,7 @@ NEAR_HAND = 0.16  # m: a moving object this close to a demonstrator's hand is be
 JOIN_S = 0.5  # s after a grasp in which objects moving with the hand join the carry
 HIT_DISTANCE = 0.25  # m: an unlifted object that travelled further than this was struck
 LIFT = 0.02  # m: an object raised more than this was carried
+JOSTLE = 0.02  # m: an unlifted object that ends less than this from where it started was jostled, not moved
 SIZE_SCALE = 0.25  # m: sizes are divided by this for the categorical memory
 MEMORY_S = 2.0  # s: how long the imitator remembers where it last saw a stimulus
 LINK_SHARE = 0.5  # a precedence link holds when the segment got this share of the object gaze
@@ -46,6 +47,16 @@ def row_norms(x: np.ndarray) -> np.ndarray:
     """The Euclidean norm of each row of a real 2-d array: ``np.linalg.norm(x, axis=1)``, the
     same products and sums, without its checks and dispatch."""
     return np.sqrt(np.add.reduce(x * x, axis=1))
+
+
+def mean_positions(ticks: list[np.ndarray]) -> np.ndarray:
+    """Each row's mean over the ``ticks`` (arrays of the same shape) where it is known (not
+    NaN); NaN where it never is."""
+    stack = np.stack(ticks)
+    known = ~np.isnan(stack)
+    counts = known.sum(axis=0)
+    sums = np.where(known, stack, 0.0).sum(axis=0)
+    return np.where(counts > 0, sums / np.maximum(counts, 1), np.nan)
 
 
 class PerceptMemory:
@@ -70,12 +81,49 @@ class PerceptMemory:
         return where, motion
 
 
+class StableReadings:
+    """Each object's last stable reading: its colour and size when it was seen on a tick and
+    the tick before with the same colour and size.
+
+    Under acuity a foveal reading is stable (it is kept while the object stays in view) and a
+    peripheral one, with fresh noise each tick, is not; under the ideal sight every reading of
+    an object in view is.
+    """
+
+    def __init__(self, objects: list[int]) -> None:
+        self.objects = objects
+        self.readings: dict[int, tuple[np.ndarray, float]] = {}
+        self._previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def update(self, colours: np.ndarray, sizes: np.ndarray, visible: np.ndarray) -> None:
+        """Take one tick's readings (rows of all stimuli; only ``objects`` are kept)."""
+        before = self._previous
+        if before is not None:
+            for i in self.objects:
+                if (
+                    visible[i]
+                    and before[2][i]
+                    and before[1][i] == sizes[i]
+                    and np.array_equal(before[0][i], colours[i])
+                ):
+                    self.readings[i] = (np.array(colours[i]), float(sizes[i]))
+        self._previous = (np.array(colours), np.array(sizes), np.array(visible))
+
+    def sizes(self, now: np.ndarray) -> np.ndarray:
+        """Every row's size: its stable reading where it has one, else ``now``'s."""
+        out = np.array(now, dtype=float)
+        for i, (_, size) in self.readings.items():
+            out[i] = size
+        return out
+
+
 @dataclass
 class Segment:
     """One demonstrated action: ``structure`` (smallest first, the grasped cup last) into
     ``target``, with the imitator's gaze on it: ``dwell`` on its objects (s) and ``strength``,
     that dwell's share of all the gaze it gave objects during the segment (the precedence
-    link's strength, the attention-framework paper (n.d.), section 5)."""
+    link's strength, the attention-framework paper (n.d.), section 5). Its objects are the
+    grasped cup, the target and the cups the target rests in."""
 
     acting: str
     structure: list[str]
@@ -192,12 +240,14 @@ class Watcher:
         self.detector = HandEventDetector(hands, objects)
         self.percepts = PerceptMemory(len(stimuli))
         self.objects = objects
+        self.stable = StableReadings(objects)  # the sizes a segment's structure and target are judged by
         self.memory = FuzzyART(4, vigilance=vigilance)
         self.segments: list[Segment] = []
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
         self._settled: tuple[str, bytes, float] | None = None  # an input _learn need not present again
         self._previous: tuple[np.ndarray, np.ndarray] | None = None  # the last tick's colours and sizes
+        self._at_rest: list[np.ndarray] = []  # perceived positions on each tick the carried objects rested
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
         """Take one tick of observation (the imitator's own fixation included)."""
@@ -212,13 +262,18 @@ class Watcher:
                     self._learn(colour, size)
         self._previous = (np.array(obs["colours"]), np.array(obs["sizes"]))
         visible = obs["visible"].astype(bool)
+        self.stable.update(obs["colours"], obs["sizes"], visible)
         positions, velocities = self.percepts.update(t, obs["positions"], obs["velocities"], visible)
         event = self.detector.update(t, positions, velocities, visible, obs["sizes"])
-        if event is None:
-            return
-        kind, indices = event
-        if kind == "release":
-            self._close_segment(t, {**obs, "positions": positions}, indices)
+        if event is not None and event[0] == "release":
+            # averaged where known now: what is forgotten at the release stays so
+            settled = np.where(np.isnan(positions), np.nan, mean_positions([*self._at_rest, positions]))
+            self._at_rest = []
+            self._close_segment(t, {**obs, "positions": positions}, event[1], settled=settled)
+        elif self.detector.carried and self.detector.resting_since is not None:
+            self._at_rest.append(positions)
+        else:
+            self._at_rest = []
 
     def flush(self, t: float, obs: dict) -> None:
         """End of watching: a carry whose objects are still settling when the demonstration
@@ -254,13 +309,22 @@ class Watcher:
         self._settled = key if after.shape == before.shape and np.array_equal(after, before) else None
 
     def _feature(self, obs: dict, i: int) -> np.ndarray:
-        return object_features(obs["colours"][i].astype(float), float(obs["sizes"][i]))
+        """Object ``i``'s input to the categorical memory: its last stable reading, else now's."""
+        colour, size = self.stable.readings.get(i, (obs["colours"][i], float(obs["sizes"][i])))
+        return object_features(np.asarray(colour, float), float(size))
 
-    def _close_segment(self, t: float, obs: dict, indices: list[int]) -> None:
-        sizes = obs["sizes"]
+    def _close_segment(self, t: float, obs: dict, indices: list[int], *, settled: np.ndarray | None = None) -> None:
+        """Close the carry of ``indices``: a segment of the largest of them into the object it
+        came to rest in, none when it was only jostled. Sizes are judged by their stable
+        readings (a peripheral size under acuity may make a cup look larger than the one around
+        it) and what rests in what by ``settled``, the positions averaged over the rest that
+        ended the carry (a peripheral position is drawn afresh each tick), else by ``obs``'s."""
+        sizes = self.stable.sizes(obs["sizes"])
+        obs = {**obs, "sizes": sizes}
+        judged = obs if settled is None else {**obs, "positions": settled}
         structure = sorted(indices, key=lambda i: float(sizes[i]))
         acting = structure[-1]
-        target = self._receiver(obs, acting, set(indices))
+        target = self._receiver(judged, acting, set(indices))
         names = [self.stimuli[i] for i in structure]
         lx, ly = obs["positions"][acting][:2]
         seg = Segment(
@@ -277,7 +341,14 @@ class Watcher:
             seg.displacement = (float(dx), float(dy))
             assert det.highest is not None
             seg.lifted = bool(det.highest[acting] - det.start[acting][2] > LIFT)
-        gazed = cast(set[str], {seg.acting, seg.target} - {None})  # what the action is about: the cup grasped, its goal
+            if not seg.lifted and float(np.hypot(dx, dy)) < JOSTLE:
+                return  # knocked by a hand or by a cup dropped into it: no action (the gaze goes on counting)
+        # what the action is about: the cup grasped and its goal, with the cups the goal rests in
+        # (a look into a nest cannot tell its cups apart)
+        gazed = cast(set[str], {seg.acting, seg.target} - {None})
+        outer = target
+        while outer is not None and (outer := self._receiver(judged, outer, set(indices))) is not None:
+            gazed.add(self.stimuli[outer])
         on_objects = sum(v for k, v in self.dwell.items() if k in self._object_ids)
         seg.dwell = sum(self.dwell.get(s, 0.0) for s in gazed)
         seg.strength = seg.dwell / on_objects if on_objects > 0 else 0.0
