@@ -196,6 +196,18 @@ class AgentSpec(_Strict):
         description="gaze_estimate 'head': time constant of the observer's running average of its "
         "readings while the head stays in view, seconds (0: each tick's reading alone; an input)",
     )
+    gaze_match: Literal["surface", "angle"] = Field(
+        default="surface",
+        description="gaze_estimate 'head': the location the perceived gaze refers to: 'surface', the first "
+        "surface along it; 'angle', the visible stimulus it points at most nearly, within gaze_match_deg",
+    )
+    gaze_match_deg: float = Field(
+        default=8.0,
+        gt=0.0,
+        le=45.0,
+        description="gaze_match 'angle': how far the perceived gaze may pass from a stimulus it still "
+        "points at, degrees (a chosen setting)",
+    )
     gaze_referent: Literal["stimulus", "stack"] = Field(
         default="stimulus",
         description="what an agent with gaze_signal takes its partner's gaze point to refer to: "

@@ -11,7 +11,13 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from gazesim import env as gazesim_env
-from gazesim.agents.interaction.gaze_reading import REACH_M, GazeSmoothing, perturbed_direction, read_partner_gaze
+from gazesim.agents.interaction.gaze_reading import (
+    REACH_M,
+    GazeSmoothing,
+    perturbed_direction,
+    pointed_at,
+    read_partner_gaze,
+)
 
 unit_vectors = st.tuples(*(st.floats(-1, 1) for _ in range(3))).filter(lambda v: np.linalg.norm(v) > 0.1)
 
@@ -99,3 +105,35 @@ def test_smoothing_cuts_the_readings_scatter_as_an_exponential_average_does(tau_
     ratio = math.sqrt(np.mean(np.square(smooth[500:])) / np.mean(np.square(raw[500:])))
     assert ratio == pytest.approx(math.sqrt(w / (2.0 - w)), rel=0.15)
     assert ratio < 0.6
+
+
+def test_pointed_at_a_worked_scene():
+    # the eye at the origin looks along +x; three cups 1 m away, 0.05 and 0.2 m to the side
+    # (2.86 and 11.3 degrees) and one straight ahead that is not a candidate (the partner's head)
+    positions = np.array([[1.0, 0.2, 0.0], [1.0, 0.05, 0.0], [1.0, 0.0, 0.0]])
+    candidates = np.array([True, True, False])
+    forward = np.array([1.0, 0.0, 0.0])
+    assert pointed_at(np.zeros(3), forward, positions, candidates, math.radians(8.0)) == 1
+    assert pointed_at(np.zeros(3), forward, positions, candidates, math.radians(2.8)) is None  # 2.86 > 2.8
+    assert pointed_at(np.zeros(3), forward, positions, np.zeros(3, bool), math.radians(45.0)) is None
+
+
+@given(
+    st.lists(st.tuples(*(st.floats(-2, 2) for _ in range(3))), min_size=1, max_size=8),
+    unit_vectors,
+    st.floats(0.01, 1.5),
+)
+def test_pointed_at_is_the_candidate_nearest_in_angle_within_the_tolerance(points, v, tolerance):
+    positions = np.array(points) + np.array([0.0, 0.0, 3.0])  # none at the eye
+    d = np.asarray(v) / np.linalg.norm(v)
+    candidates = np.arange(len(positions)) % 2 == 0
+    angles = [
+        math.acos(max(-1.0, min(1.0, float((p - 0.0) @ d / np.linalg.norm(p))))) if c else math.inf
+        for p, c in zip(positions, candidates, strict=True)
+    ]
+    found = pointed_at(np.zeros(3), d, positions, candidates, tolerance)
+    if found is None:
+        assert min(angles) > tolerance - 1e-9
+    else:
+        assert candidates[found] and angles[found] <= tolerance + 1e-9
+        assert angles[found] <= min(angles) + 1e-9

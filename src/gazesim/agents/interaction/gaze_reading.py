@@ -6,7 +6,12 @@ partner's previous attention winner, as an exact point, whether or not its head 
 ``gaze_estimate: head`` is what an observer can have instead: while the partner's head is
 visible to it, the direction the partner's eye points (its head's forward axis, which lags
 its attention as the neck turns), perceived with angular noise, followed into the scene to the
-first surface it meets; that point is the referred location. By default nothing is filtered:
+first surface it meets; that point is the referred location (``gaze_match: surface``). With
+``gaze_match: angle`` the referred location is instead the visible stimulus the perceived
+direction points at most nearly (:func:`pointed_at`), if within ``gaze_match_deg`` of it: what
+the gaze points at rather than where its line first meets a surface, so that an error across
+the line of sight moves the referent by an angle, not by the run of a shallow ray over the
+table. By default nothing is filtered:
 each tick's reading stands alone. With ``gaze_filter_s`` > 0 the observer integrates its
 readings over time (:class:`GazeSmoothing`): the direction it follows is an exponential average
 of the readings while the head stays in view, which cuts the noise by averaging and, by the
@@ -26,10 +31,24 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["GAZE_NOISE_DEG", "REACH_M", "GazeSmoothing", "perturbed_direction", "read_partner_gaze"]
+__all__ = [
+    "GAZE_MATCH_DEG",
+    "GAZE_NOISE_DEG",
+    "REACH_M",
+    "GazeSmoothing",
+    "partner_gaze_ray",
+    "perturbed_direction",
+    "pointed_at",
+    "read_partner_gaze",
+]
 
 GAZE_NOISE_DEG = 3.0
 """Default standard deviation of the perceived gaze direction, degrees per axis."""
+
+GAZE_MATCH_DEG = 8.0
+"""Default ``gaze_match_deg``: how far, in degrees, the perceived gaze may pass from a stimulus
+that it still points at (``gaze_match: angle``; a chosen setting, swept in
+``benchmarks/bench_gaze_noise.py``)."""
 
 REACH_M = 3.0
 """How far along the perceived gaze a referred location is looked for, metres."""
@@ -88,6 +107,53 @@ class GazeSmoothing:
         self.direction = None
 
 
+def partner_gaze_ray(
+    world: Any,
+    partner: str,
+    head_visible: bool,
+    sigma_deg: float,
+    rng: np.random.Generator,
+    *,
+    smoothing: GazeSmoothing | None = None,
+) -> tuple[np.ndarray, np.ndarray] | None:
+    """The gaze of ``partner`` as the observer perceives it: its eye's position and forward
+    axis turned by ``sigma_deg`` of angular noise (and averaged over time by ``smoothing``, if
+    given); None when its head is out of view. The noise is drawn only while the head is in
+    view."""
+    if not head_visible:
+        if smoothing is not None:
+            smoothing.reset()
+        return None
+    eye, forward = world.humanoid(partner).eye_pose()
+    seen = perturbed_direction(forward, math.radians(sigma_deg), rng)
+    if smoothing is not None:
+        seen = smoothing.update(seen)
+    return eye, seen
+
+
+def pointed_at(
+    eye: np.ndarray, direction: np.ndarray, positions: np.ndarray, candidates: np.ndarray, max_angle_rad: float
+) -> int | None:
+    """The candidate a gaze from ``eye`` along the unit vector ``direction`` points at: the row
+    of ``positions`` (n, 3) among ``candidates`` (n bool) whose direction from the eye makes
+    the smallest angle with the gaze, if that angle is at most ``max_angle_rad``; else None.
+
+    >>> pointed_at(np.zeros(3), np.array([1.0, 0.0, 0.0]),
+    ...            np.array([[1.0, 0.2, 0.0], [1.0, 0.05, 0.0], [1.0, 0.0, 0.0]]),
+    ...            np.array([True, True, False]), math.radians(5.0))
+    1
+    """
+    offsets = np.asarray(positions, dtype=float) - np.asarray(eye, dtype=float)
+    norms = np.linalg.norm(offsets, axis=1)
+    usable = np.asarray(candidates, dtype=bool) & (norms > 0)
+    if not usable.any():
+        return None
+    cosines = np.full(len(offsets), -np.inf)
+    cosines[usable] = offsets[usable] @ np.asarray(direction, dtype=float) / norms[usable]
+    best = int(np.argmax(cosines))
+    return best if cosines[best] >= math.cos(max_angle_rad) else None
+
+
 def read_partner_gaze(
     world: Any,
     partner: str,
@@ -100,13 +166,10 @@ def read_partner_gaze(
     """Where the observer sees ``partner`` look: the first surface along its eye's forward
     axis, perceived with ``sigma_deg`` of angular noise (and averaged over time by
     ``smoothing``, if given); None when its head is out of view or the gaze meets nothing
-    within :data:`REACH_M`. The noise is drawn only while the head is in view."""
-    if not head_visible:
-        if smoothing is not None:
-            smoothing.reset()
+    within :data:`REACH_M` (``gaze_match: surface``). The noise is drawn only while the head is
+    in view."""
+    ray = partner_gaze_ray(world, partner, head_visible, sigma_deg, rng, smoothing=smoothing)
+    if ray is None:
         return None
-    eye, forward = world.humanoid(partner).eye_pose()
-    seen = perturbed_direction(forward, math.radians(sigma_deg), rng)
-    if smoothing is not None:
-        seen = smoothing.update(seen)
+    eye, seen = ray
     return world.first_hit(partner, eye, eye + REACH_M * seen)

@@ -45,6 +45,8 @@ class AgentState:
     gaze_rng: np.random.Generator | None = None
     gaze_filter_s: float = 0.0
     gaze_smoothing: GazeSmoothing | None = None  # gaze_filter_s > 0: the running estimate
+    gaze_match: str = "surface"
+    gaze_match_deg: float = 8.0
     gaze_referent: str = "stimulus"
     partner_point: np.ndarray | None = None
     acuity: AcuitySpec | None = None  # None: the ideal sight

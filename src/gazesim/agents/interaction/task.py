@@ -9,6 +9,7 @@ Every control tick every agent perceives and attends (:mod:`.looking`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from typing import Any, cast
 
@@ -17,7 +18,7 @@ from gymnasium import spaces
 
 from gazesim.agents.interaction import results
 from gazesim.agents.interaction.acuity import FovealMemory, perceive_with_acuity
-from gazesim.agents.interaction.gaze_reading import GazeSmoothing, read_partner_gaze
+from gazesim.agents.interaction.gaze_reading import GazeSmoothing, partner_gaze_ray, pointed_at, read_partner_gaze
 from gazesim.agents.interaction.looking import AgentState, gaze_sample, top_down
 from gazesim.agents.interaction.program import (
     TaskProgram,
@@ -113,6 +114,8 @@ class InteractionTask(Task):
                 gaze_estimate=spec.gaze_estimate,
                 gaze_noise_deg=spec.gaze_noise_deg,
                 gaze_filter_s=spec.gaze_filter_s,
+                gaze_match=spec.gaze_match,
+                gaze_match_deg=spec.gaze_match_deg,
                 gaze_referent=spec.gaze_referent,
                 acuity=spec.acuity if spec.perception == "acuity" else None,
             )
@@ -367,13 +370,26 @@ class InteractionTask(Task):
     def _partner_gaze(self, world: Any, state: AgentState, stimuli: Stimuli) -> np.ndarray | None:
         """The point the agent takes its partner to look at (None: no cue): the partner's
         previous attention winner (``gaze_estimate: oracle``), or its eye direction read
-        while its head is in view (``head``; :func:`.gaze_reading.read_partner_gaze`)."""
+        while its head is in view (``head``): where that direction first meets a surface
+        (``gaze_match: surface``; :func:`.gaze_reading.read_partner_gaze`), or the perceived
+        position of the visible stimulus it points at (``angle``; :func:`.gaze_reading.pointed_at`;
+        None when it points at none)."""
         if not state.gaze_signal or state.partner is None:
             return None
         if state.gaze_estimate == "head":
             assert state.gaze_rng is not None
             head = stimuli.ids.index(state.partner)
             visible = bool(stimuli.visible[head])
+            if state.gaze_match == "angle":
+                ray = partner_gaze_ray(
+                    world, state.partner, visible, state.gaze_noise_deg, state.gaze_rng, smoothing=state.gaze_smoothing
+                )
+                if ray is None:
+                    return None
+                candidates = stimuli.visible.astype(bool).copy()
+                candidates[head] = False  # the partner does not look at its own head
+                i = pointed_at(ray[0], ray[1], stimuli.positions, candidates, math.radians(state.gaze_match_deg))
+                return None if i is None else np.array(stimuli.positions[i], dtype=float)
             return read_partner_gaze(
                 world, state.partner, visible, state.gaze_noise_deg, state.gaze_rng, smoothing=state.gaze_smoothing
             )

@@ -4,8 +4,9 @@ description: >-
   sub-assembly orders, the two baselines beside the paper's four conditions) with an imitator
   that has to look in order to know: perception with acuity (position, colour and size noisier
   the farther from its line of sight, exact near the fovea), the partner's gaze read from its
-  head while the head is in view with 3 degrees of noise, and a look at nested cups taken to
-  refer to the stack (gaze_referent: stack). The demonstrator still reads the simulation.
+  head while the head is in view with 3 degrees of noise, referring to the visible stimulus it
+  points at most nearly (within 8 degrees), and a look at nested cups taken to refer to the
+  stack (gaze_referent: stack). The demonstrator still reads the simulation.
 
 agents:
   demonstrator:
@@ -20,6 +21,7 @@ agents:
     perception: acuity
     gaze_estimate: head
     gaze_noise_deg: 3.0
+    gaze_match: angle
     gaze_referent: stack
 
 task:
