@@ -224,6 +224,12 @@ class ImitatorPolicy:
             if int(obs["kinds"][i]) == StimulusKind.OBJECT and (obs["visible"][i] or i in self.scanned)
         ]
 
+    def _sizes(self, obs: dict[str, Any]) -> np.ndarray:
+        """Every row's size as the imitator knows it: its last stable reading, else now's (under
+        acuity a peripheral size is drawn afresh each tick and can reorder the cups)."""
+        assert self.stable is not None
+        return self.stable.sizes(obs["sizes"])
+
     def _cups(self, obs: dict[str, Any]) -> list[int]:
         return [i for i in self._objects(obs) if self.spaces.stimuli[i].startswith("cup")]
 
@@ -262,9 +268,10 @@ class ImitatorPolicy:
         return goals
 
     def baseline_goals(self, obs: dict[str, Any]) -> list[Goal]:
-        """The cups seen, by perceived size, nested each into the next larger in the
-        baseline's own order (see the module docstring)."""
-        cups = sorted(self._cups(obs), key=lambda i: float(obs["sizes"][i]))
+        """The cups seen, by known size (:meth:`_sizes`), nested each into the next larger in
+        the baseline's own order (see the module docstring)."""
+        sizes = self._sizes(obs)
+        cups = sorted(self._cups(obs), key=lambda i: float(sizes[i]))
         chain = [(self.spaces.stimuli[i], self.spaces.stimuli[j]) for i, j in zip(cups, cups[1:])]
         if not chain:
             return []
@@ -282,7 +289,7 @@ class ImitatorPolicy:
         cups = self._cups(obs)
         if len(cups) < 2:
             return []
-        sizes, positions = obs["sizes"], obs["positions"]
+        sizes, positions = self._sizes(obs), obs["positions"]
         pot = max(cups, key=lambda i: float(sizes[i]))
         others = sorted(
             (i for i in cups if i != pot), key=lambda i: float(np.linalg.norm(positions[i] - positions[pot]))
@@ -291,7 +298,7 @@ class ImitatorPolicy:
 
     def _pairing_goals(self, obs: dict[str, Any]) -> list[Goal]:
         """Proximity: each free single cup into the nearest larger free single cup."""
-        sizes, positions = obs["sizes"], obs["positions"]
+        sizes, positions = self._sizes(obs), obs["positions"]
         free = set(self._cups(obs))
         goals: list[Goal] = []
         for i in sorted(free, key=lambda i: float(sizes[i])):
