@@ -227,8 +227,7 @@ class ImitatorPolicy:
     def _sizes(self, obs: dict[str, Any]) -> np.ndarray:
         """Every row's size as the imitator knows it: its last stable reading, else now's (under
         acuity a peripheral size is drawn afresh each tick and can reorder the cups)."""
-        assert self.stable is not None
-        return self.stable.sizes(obs["sizes"])
+        return np.asarray(obs["sizes"], float) if self.stable is None else self.stable.sizes(obs["sizes"])
 
     def _cups(self, obs: dict[str, Any]) -> list[int]:
         return [i for i in self._objects(obs) if self.spaces.stimuli[i].startswith("cup")]
