@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from gazesim.agents.interaction.claims import claims, run_measures
-from gazesim.agents.interaction.sweep_report import sweep_measures, write_sweep_report
+from gazesim.agents.interaction.sweep_report import falls_to, sweep_measures, write_sweep_report
 
 HALF_LIFE = "agents.imitator.attention.inhibition_half_life_s"
 
@@ -64,3 +64,23 @@ def test_the_report_is_written_and_gazesim_report_finds_it(local_sweep, tmp_path
     )
     assert proc.returncode == 0, proc.stderr
     assert "sweep report" in proc.stdout and (tmp_path / "cli.md").is_file()
+
+
+def _curves(rows):
+    return pd.DataFrame(
+        [
+            {"noise": x, "condition": c, "measure": "joint_share", "mean": (lo + hi) / 2, "lo": lo, "hi": hi}
+            for x, c, lo, hi in rows
+        ]
+    )
+
+
+def test_falls_to_is_the_first_setting_from_which_gaze_stays_within_reach_of_no_gaze():
+    floor = [(x, "no-gaze", 0.18, 0.22) for x in (0, 3, 6, 12)]
+    gaze = [(0, "gaze", 0.60, 0.66), (3, "gaze", 0.40, 0.46), (6, "gaze", 0.21, 0.27), (12, "gaze", 0.17, 0.23)]
+    assert falls_to(_curves(floor + gaze), "noise", "joint_share") == 6.0
+    # back above the floor at 12: it has not fallen for good until then
+    rebound = gaze[:3] + [(12, "gaze", 0.30, 0.35)]
+    assert falls_to(_curves(floor + rebound), "noise", "joint_share") is None
+    assert falls_to(_curves(gaze), "noise", "joint_share") is None  # no floor in the sweep
+    assert falls_to(_curves(floor + gaze), "noise", "recovered_agreement") is None  # no such curve

@@ -38,7 +38,7 @@ from gazesim.analysis.tables import Table, fmt_ci, num, pct
 from .claims import claims
 from .sweep_measures import read_timeline_codes, sweep_run_measures
 
-__all__ = ["CURVE_MEASURES", "SweepMeasures", "sweep_measures", "write_sweep_report"]
+__all__ = ["CURVE_MEASURES", "SweepMeasures", "falls_to", "sweep_measures", "write_sweep_report"]
 
 log = logging.getLogger(__name__)
 
@@ -180,6 +180,42 @@ def sweep_measures(folder: Path | str, *, n_surrogates: int = 200, n_boot: int =
         labels=labels,
         name=str(spec.get("name", folder.name)),
         n_planned=len(index),
+    )
+
+
+def falls_to(
+    curves: pd.DataFrame, param: str, measure: str, condition: str = "gaze", floor: str = "no-gaze"
+) -> float | None:
+    """The smallest setting of ``param`` at which ``condition``'s curve of ``measure`` has
+    fallen to ``floor``'s: its 95 % interval reaches the floor's (``lo`` at most the floor's
+    ``hi``) there and at every larger setting. None when it never does within the grid, or
+    when either condition is missing. ``curves`` has :attr:`SweepMeasures.curves`' columns."""
+    part = curves[curves["measure"] == measure]
+    mine = part[part["condition"] == condition].set_index(param)
+    base = part[part["condition"] == floor].set_index(param)
+    xs = sorted(set(mine.index) & set(base.index))
+    if not xs or not _numeric(xs):
+        return None
+    fallen = [float(mine.loc[x, "lo"]) <= float(base.loc[x, "hi"]) for x in xs]
+    for k, x in enumerate(xs):
+        if all(fallen[k:]):
+            return float(x)
+    return None
+
+
+def _falls_text(sm: SweepMeasures, param: str) -> str | None:
+    """Where the gaze condition falls to the no-gaze level along ``param`` (the sweep's only
+    parameter), for recovered agreement and joint attention."""
+    conditions = set(sm.curves["condition"])
+    if len(sm.params) != 1 or not {"gaze", "no-gaze"} <= conditions:
+        return None
+    parts = []
+    for measure, name in (("recovered_agreement", "recovered agreement"), ("joint_share", "joint attention")):
+        x = falls_to(sm.curves, param, measure)
+        parts.append(f"{name}: at {sm.labels[param]} {x:g}" if x is not None else f"{name}: not within the grid")
+    return (
+        "Where the gaze condition falls to the no-gaze level (its 95 % interval reaches no-gaze's "
+        "there and at every larger setting) — " + "; ".join(parts) + "."
     )
 
 
@@ -356,6 +392,9 @@ def write_sweep_report(
         )
     )
     for param in sm.params:
+        falls = _falls_text(sm, param)
+        if falls is not None:
+            sec.blocks.append(Text(falls))
         fig = _curve_figure(sm, param)
         sec.blocks.append(
             ReportFigure(
