@@ -18,21 +18,36 @@ Prints one JSON line per measure:
   ``--additional-epochs`` to change).
 
 Usage: ``python benchmarks/bench_mtrnn.py [--epochs N] [--additional-epochs N] [--repeats N] [--model DIR]``
+
+``--evaluate`` instead trains (or loads, when ``--models DIR/seed-N`` already holds a model
+trained with the same settings) one model set per ``--seeds`` and runs section III's tests on
+each (:func:`~gazesim.agents.block_transport.evaluation.evaluate`: trained and untrained
+positions as each model was trained, ``--intermediate`` basic trials at intermediate positions),
+then writes ``--out`` (default ``benchmarks/results/block_transport_eval.json``, through a
+temporary name and a rename, after every seed): the settings, the protocol, the machine, per
+seed the table, learning errors, wall times, weight digests and every trial, and the mean and
+range over seeds (``summary``)::
+
+    python benchmarks/bench_mtrnn.py --evaluate --seeds 0 1 2 --models runs/bt-models
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
 import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from gazesim.agents.block_transport.codec import fit_codec
 from gazesim.agents.block_transport.controller import TransportController
-from gazesim.agents.block_transport.experiment import load
+from gazesim.agents.block_transport.evaluation import INTERMEDIATE_TRIALS, PAPER, evaluate, summarise_seeds
+from gazesim.agents.block_transport.experiment import ModelSet, load, weights_digest
 from gazesim.agents.block_transport.experiment import train as train_transport
 from gazesim.agents.block_transport.model import TrainedModel
 from gazesim.agents.block_transport.network import MTRNN, MTRNNShape
@@ -41,7 +56,12 @@ from gazesim.agents.block_transport.teaching import demonstrate, learn_colour_ca
 from gazesim.agents.block_transport.training import TeachingBatch, slow_parameters, train
 from gazesim.agents.block_transport.workbench import Action, Trial, workbench_config
 from gazesim.agents.controller import drive
+from gazesim.storage import atomic_write, replace_folder, temp_sibling
 from gazesim.world import World
+
+SCHEMA = "gazesim/block-transport-evaluation/1"
+DEFAULT_OUT = Path(__file__).parent / "results" / "block_transport_eval.json"
+TRIAL_KEYS = ("trial", "action", "positions", "split", "success", "error_m")
 
 
 def emit(name: str, value: float, unit: str, **extra: object) -> None:
@@ -63,6 +83,96 @@ def epoch_seconds(net: MTRNN, batch: TeachingBatch, epochs: int, params=None) ->
     return (time.perf_counter() - t0) / epochs
 
 
+def train_or_load(settings: TransportSettings, folder: Path) -> tuple[ModelSet, bool]:
+    """The model set in ``folder`` if it was trained with ``settings``, else one trained now
+    (into a temporary folder renamed when complete); and whether it was trained now."""
+    try:
+        models = load(folder)
+        if models.report["settings"] == settings.model_dump(mode="json"):
+            return models, False
+    except FileNotFoundError:
+        pass
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    tmp = temp_sibling(folder)
+    train_transport(settings, tmp)
+    replace_folder(tmp, folder)
+    return load(folder), True
+
+
+def machine() -> dict:
+    cpu = next(
+        (line.split(":", 1)[1].strip() for line in _cpuinfo() if line.startswith("model name")),
+        platform.processor(),
+    )
+    return {
+        "python": platform.python_version(),
+        "torch": torch.__version__,
+        "numpy": np.__version__,
+        "platform": platform.platform(),
+        "cpu": cpu,
+        "cpu_count": os.cpu_count(),
+        "torch_cpu_capability": torch.backends.cpu.get_cpu_capability(),
+    }
+
+
+def _cpuinfo() -> list[str]:
+    try:
+        return Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return []
+
+
+def seed_entry(models: ModelSet, evaluation: dict, *, trained_now: bool, seconds: float) -> dict:
+    report = models.report
+    return {
+        "table": evaluation["table"],
+        "learning_error": evaluation["learning_error"]["ours"],
+        "training_seconds": report.get("total_seconds"),
+        "trained_in_this_run": trained_now,
+        "evaluation_seconds": seconds,
+        "weights_sha256": {s: weights_digest(m.network) for s, m in models.models.items()},
+        "other_weights_bit_identical": {
+            s: e["other_weights_bit_identical"] for s, e in report["stages"].items() if s != "basic"
+        },
+        "trials": [{k: t[k] for k in TRIAL_KEYS if k in t} for t in evaluation["trials"]],
+    }
+
+
+def run_evaluation(args: argparse.Namespace) -> dict:
+    """Train or load and evaluate each seed; write the file after each; the document."""
+    base = TransportSettings.paper() if args.settings == "paper" else TransportSettings.tiny()
+    positions = tuple(args.positions) if args.positions else None
+    doc: dict = {
+        "schema": SCHEMA,
+        "settings": {**base.model_dump(mode="json"), "seed": None},
+        "settings_name": args.settings,
+        "protocol": {
+            "intermediate_trials_per_basic_action": args.intermediate,
+            "intermediate_rng": "numpy default_rng(0), drawn in the order I, II, III",
+            "success": "moved block's centre within 2 cm (3-D) of its goal at the end",
+            "positions": positions,
+        },
+        "paper": PAPER,
+        "machine": machine(),
+        "seeds": {},
+        "complete": False,
+    }
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    for seed in args.seeds:
+        settings = base.model_copy(update={"seed": seed})
+        models, trained_now = train_or_load(settings, Path(args.models) / f"seed-{seed}")
+        t0 = time.perf_counter()
+        evaluation = evaluate(models, positions=positions, intermediate=args.intermediate)
+        entry = seed_entry(models, evaluation, trained_now=trained_now, seconds=time.perf_counter() - t0)
+        doc["seeds"][str(seed)] = entry
+        doc["summary"] = summarise_seeds({k: v["table"] for k, v in doc["seeds"].items()})
+        doc["complete"] = len(doc["seeds"]) == len(args.seeds)
+        atomic_write(out, json.dumps(doc, indent=1) + "\n")
+        emit("block_transport_evaluated_seed", seed, "seed", out=str(out), trained_now=trained_now)
+    return doc
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     paper = TransportSettings.paper()
@@ -75,7 +185,19 @@ def main() -> None:
     )
     ap.add_argument("--repeats", type=int, default=20, help="epochs timed per stage")
     ap.add_argument("--model", default=None, help="a trained model folder (gazesim train block-transport)")
+    ap.add_argument("--evaluate", action="store_true", help="train/load per seed and write the evaluation file")
+    ap.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="training seeds (--evaluate)")
+    ap.add_argument("--models", default="runs/block-transport-seeds", help="model folders' parent (--evaluate)")
+    ap.add_argument("--out", default=str(DEFAULT_OUT), help="the evaluation file (--evaluate)")
+    ap.add_argument("--settings", choices=("paper", "tiny"), default="paper", help="training settings (--evaluate)")
+    ap.add_argument("--positions", nargs="*", default=None, help="only these position strings (--evaluate)")
+    ap.add_argument(
+        "--intermediate", type=int, default=INTERMEDIATE_TRIALS, help="intermediate trials per basic action"
+    )
     args = ap.parse_args()
+    if args.evaluate:
+        run_evaluation(args)
+        return
     torch.set_num_threads(1)
     rng = np.random.default_rng(0)
     net = MTRNN(MTRNNShape(), 3, generator=torch.Generator().manual_seed(0))

@@ -11,9 +11,12 @@ they are not).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import logging
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -28,7 +31,7 @@ from gazesim.agents.block_transport.settings import TransportSettings
 from gazesim.agents.block_transport.teaching import demonstrate, learn_colour_categories
 from gazesim.agents.block_transport.training import InputNoise, TeachingBatch, learning_error, slow_parameters
 from gazesim.agents.block_transport.training import train as bptt
-from gazesim.agents.block_transport.workbench import Action, Trial, trained_trials
+from gazesim.agents.block_transport.workbench import Action, Trial, all_trials, trained_trials
 
 log = logging.getLogger(__name__)
 
@@ -44,7 +47,7 @@ def stage_trials(stage: str, settings: TransportSettings) -> list[Trial]:
     else:
         trials = trained_trials(STAGE_ACTIONS[stage])
     if settings.positions is not None:
-        trials = [t for t in trials if "".join(t.positions) in settings.positions]
+        trials = [t for t in trials if t.label in settings.positions]
     return trials
 
 
@@ -76,15 +79,57 @@ class ModelSet:
             raise KeyError(f"action {name} was not trained (stages: {sorted(self.models)})")
         return self.models[stage]
 
+    def splits(self, action: Action | str) -> dict[str, list[Trial]]:
+        """``action``'s position combinations, "trained" those its stage was trained on (read
+        from the training report) and "untrained" the others, each in :func:`all_trials` order.
+
+        Raises
+        ------
+        KeyError
+            When ``action`` was not trained.
+        """
+        self.model_for(action)
+        act = action if isinstance(action, Action) else Action(str(action))
+        stage = act.value if act.value in STAGE_ACTIONS else "basic"
+        taught = set(self.report["stages"][stage]["trials"])
+        trials = all_trials(act)
+        return {
+            "trained": [t for t in trials if t.name in taught],
+            "untrained": [t for t in trials if t.name not in taught],
+        }
+
+
+@contextmanager
+def deterministic_torch(threads: int) -> Iterator[None]:
+    """Run torch on ``threads`` threads with deterministic algorithms only; restore both after.
+
+    The same settings then train the same weights, bit for bit, on one machine; another CPU
+    (other vector kernels) may round differently, and BPTT over thousands of epochs lets such
+    differences grow.
+    """
+    before = torch.get_num_threads(), torch.are_deterministic_algorithms_enabled()
+    torch.set_num_threads(threads)
+    torch.use_deterministic_algorithms(True)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(before[0])
+        torch.use_deterministic_algorithms(before[1])
+
 
 def train(settings: TransportSettings, out_dir: str | Path) -> ModelSet:
     """Train block transport as Jeong et al. (2010) do and save every stage under ``out_dir``.
 
     Writes ``out_dir/<stage>/`` (a :class:`TrainedModel` each), ``teaching.npz`` (the
     teaching sequences by trial name) and ``training.json`` (the report: learning errors,
-    epochs, wall times, demonstration errors, the bit-identity check).
+    epochs, wall times, demonstration errors, the bit-identity check). Torch runs on
+    ``settings.threads`` threads with deterministic algorithms (:func:`deterministic_torch`).
     """
-    out = Path(out_dir)
+    with deterministic_torch(settings.threads):
+        return _train(settings, Path(out_dir))
+
+
+def _train(settings: TransportSettings, out: Path) -> ModelSet:
     out.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
     categories = learn_colour_categories(
@@ -183,6 +228,17 @@ def train(settings: TransportSettings, out_dir: str | Path) -> ModelSet:
     report["total_seconds"] = time.perf_counter() - t_start
     (out / REPORT_FILE).write_text(json.dumps(report, indent=1))
     return ModelSet(models, report)
+
+
+def weights_digest(network: MTRNN) -> str:
+    """SHA-256 of the network's parameters and buffers (names, dtypes, shapes and bytes, by name):
+    equal digests mean bit-identical weights."""
+    digest = hashlib.sha256()
+    for name, tensor in sorted(network.state_dict().items()):
+        array = tensor.detach().cpu().contiguous().numpy()
+        digest.update(f"{name}:{array.dtype}:{array.shape}".encode())
+        digest.update(array.tobytes())
+    return digest.hexdigest()
 
 
 def _copy_network(network: MTRNN) -> MTRNN:

@@ -48,6 +48,7 @@ class TransportSettings(BaseModel):
     readout: bool = True
     step_ticks: int = Field(4, ge=1, description="control ticks (40 Hz) per MTRNN step")
     vigilance: float = Field(0.9, gt=0, le=1)
+    threads: int = Field(1, ge=1, description="torch threads in training (the result depends on them)")
 
     @classmethod
     def paper(cls) -> TransportSettings:

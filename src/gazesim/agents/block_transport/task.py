@@ -117,19 +117,19 @@ class BlockTransportTask(Task):
         return final
 
     def _trials(self, models: Any) -> list[tuple[Any, str]]:
-        from gazesim.agents.block_transport.workbench import Action, trained_trials, untrained_trials
+        """Each chosen action's trials, labelled trained or untrained from what its model was
+        trained on (the training report), not from the paper's split."""
+        from gazesim.agents.block_transport.workbench import Action
 
         out: list[tuple[Any, str]] = []
         for name in self.spec.actions:
-            action = Action(name)
             try:
-                models.model_for(action)
+                splits = models.splits(Action(name))
             except KeyError:
                 continue
             for split in self.spec.splits:
-                chosen = trained_trials(action) if split == "trained" else untrained_trials(action)
-                for trial in chosen:
-                    if self.spec.positions is None or "".join(trial.positions) in self.spec.positions:
+                for trial in splits[split]:
+                    if self.spec.positions is None or trial.label in self.spec.positions:
                         out.append((trial, split))
         return out
 

@@ -84,26 +84,83 @@ class Trial:
     """One action with one combination of object positions.
 
     ``positions`` is (source, destination) for I-IV, as Jeong et al.'s (2010) "[LR]"; for V it is
-    (blue on the pedestal, red on the basement, green sheet), the 27 variations.
+    (blue on the pedestal, red on the basement, green sheet), the 27 variations. A position is
+    one of :data:`POSITIONS` or a y in metres within their range (an intermediate position,
+    section III.B.1's "arbitral points between the left and the right of trained positions").
     """
 
     action: Action
-    positions: tuple[str, ...]
+    positions: tuple[str | float, ...]
 
     def __post_init__(self) -> None:
         n = 3 if self.action is Action.V else 2
-        if len(self.positions) != n or any(p not in POSITIONS for p in self.positions):
-            raise ValueError(f"positions: expected {n} of {POSITIONS} for action {self.action.value}")
+        if len(self.positions) != n or not all(_valid_position(p) for p in self.positions):
+            raise ValueError(
+                f"positions: expected {n} of {POSITIONS} or y values within "
+                f"[{POSITION_Y['R']}, {POSITION_Y['L']}] m for action {self.action.value}"
+            )
 
     @property
     def name(self) -> str:
-        """``"II[CC]"``."""
-        return f"{self.action.value}[{''.join(self.positions)}]"
+        """``"II[CC]"``; an intermediate position as its y in cm, ``"II[+1.3cm,C]"``."""
+        if all(isinstance(p, str) for p in self.positions):
+            return f"{self.action.value}[{''.join(str(p) for p in self.positions)}]"
+        parts = [p if isinstance(p, str) else f"{100 * p:+.1f}cm" for p in self.positions]
+        return f"{self.action.value}[{','.join(parts)}]"
+
+    @property
+    def label(self) -> str:
+        """The position string (``"CC"``) of a trial at named positions; raises for intermediate ones."""
+        if not all(isinstance(p, str) for p in self.positions):
+            raise ValueError(f"trial {self.name}: an intermediate position has no position string")
+        return "".join(str(p) for p in self.positions)
 
     @property
     def goal_object(self) -> str:
         """The object whose final place decides success."""
         return STEPS[self.action][-1].obj
+
+
+def _valid_position(p: object) -> bool:
+    if isinstance(p, str):
+        return p in POSITIONS
+    if isinstance(p, bool) or not isinstance(p, (int, float)):
+        return False
+    return POSITION_Y["R"] <= float(p) <= POSITION_Y["L"]
+
+
+def position_y(p: str | float) -> float:
+    """The y of a position, metres: :data:`POSITION_Y` of a named one, else the value itself."""
+    return POSITION_Y[p] if isinstance(p, str) else float(p)
+
+
+def intermediate_trials(action: Action, n: int, rng: np.random.Generator, *, margin: float = 0.005) -> list[Trial]:
+    """``n`` trials of a basic action with the moved object between the trained positions.
+
+    Jeong et al. (2010), section III.B.1: "several trials were conducted for each action by
+    placing the target object in arbitral points between the left and the right of trained
+    positions". The source's y is drawn uniformly from the range of the named positions, at
+    least ``margin`` metres from each of them (so it is none of them); the destination is a
+    named position drawn uniformly (the paper moves only the target object).
+
+    Raises
+    ------
+    ValueError
+        For an action other than I-III, or ``n`` < 0.
+    """
+    if action not in (Action.I, Action.II, Action.III):
+        raise ValueError(f"action: intermediate positions are tested on the basic actions I-III, got {action.value}")
+    if n < 0:
+        raise ValueError(f"n: expected >= 0, got {n}")
+    named = sorted(POSITION_Y.values())
+    trials = []
+    while len(trials) < n:
+        y = float(rng.uniform(named[0], named[-1]))
+        if min(abs(y - v) for v in named) < margin:
+            continue
+        destination = POSITIONS[int(rng.integers(len(POSITIONS)))]
+        trials.append(Trial(action, (round(y, 4), destination)))
+    return trials
 
 
 def all_trials(action: Action) -> list[Trial]:
@@ -136,7 +193,7 @@ def untrained_trials(action: Action) -> list[Trial]:
 
 def _arrangement(trial: Trial) -> tuple[dict[str, tuple[float, float, str | None]], float]:
     """Block positions (x, y, rests_on) and the sheet's y, for the start of ``trial``."""
-    y = [POSITION_Y[p] for p in trial.positions]
+    y = [position_y(p) for p in trial.positions]
     a = trial.action
     if a is Action.I:
         return {RED: (BASEMENT_X, y[0], None), BLUE: (BASEMENT_X, y[0], RED)}, y[1]
