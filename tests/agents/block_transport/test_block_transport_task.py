@@ -1,6 +1,6 @@
 """Jeong et al.'s (2010) block transport as a task: `gazesim train` then `gazesim run` with a tiny model
-(one action, one position pair) write the success table and the PCA figures; without a model
-the run says how to train, exit 2."""
+(one action, one position pair, labelled trained; the others untrained) write the success
+table and the PCA figures; without a model the run says how to train, exit 2."""
 
 from __future__ import annotations
 
@@ -41,7 +41,9 @@ def test_train_then_run_writes_the_success_table(tmp_path):
     run = tmp_path / "out" / "block-transport" / "default-s0"
     summary = json.loads((run / "summary.json").read_text())
     row = summary["outcome"]["table"]["II"]
-    assert row["trained"]["n"] == 9 and row["trained"]["success"] >= 1  # CC, the one it was taught, at least
+    # the tiny model was taught II at CC only: that one is trained, the other 8 untrained
+    assert row["trained"]["n"] == 1 and row["untrained"]["n"] == 8
+    assert set(summary["outcome"]["table"]) == {"II"}
     assert any(t["trial"] == "II[CC]" and t["success"] for t in summary["outcome"]["trials"])
     timeline = pd.read_parquet(run / "timeline.parquet")
     assert {"block-red", "block-blue"} & set(timeline["target"])

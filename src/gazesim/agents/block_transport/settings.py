@@ -34,10 +34,8 @@ class TransportSettings(BaseModel):
     additional_epochs: int = Field(
         10000,
         ge=0,
-        description="BPTT epochs of each additional (slow-only) stage: twice the paper's 5,000, because "
-        "at 5,000 the slow-only fit of IV was still improving (learning error 0.0022, 3 x the basic "
-        "stage's; at 10,000 0.0014) and its closing hands pushed the red block off its grip point "
-        "(docs/transport.md)",
+        description="BPTT epochs of each additional (slow-only) stage: twice the paper's 5,000, because at "
+        "5,000 the slow-only fit of IV was still improving (docs/transport.md)",
     )
     lr: float = Field(3e-3, gt=0)
     additional_lr: float = Field(3e-2, gt=0, description="slow-only stages: a tenth of the weights, a larger step")
@@ -48,7 +46,7 @@ class TransportSettings(BaseModel):
     readout: bool = True
     step_ticks: int = Field(4, ge=1, description="control ticks (40 Hz) per MTRNN step")
     vigilance: float = Field(0.9, gt=0, le=1)
-    threads: int = Field(1, ge=1, description="torch threads in training (the result depends on them)")
+    threads: int = Field(1, ge=1, description="torch threads in training (fixed: the result may depend on them)")
 
     @classmethod
     def paper(cls) -> TransportSettings:

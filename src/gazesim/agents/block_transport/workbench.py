@@ -153,7 +153,7 @@ def intermediate_trials(action: Action, n: int, rng: np.random.Generator, *, mar
     if n < 0:
         raise ValueError(f"n: expected >= 0, got {n}")
     named = sorted(POSITION_Y.values())
-    trials = []
+    trials: list[Trial] = []
     while len(trials) < n:
         y = float(rng.uniform(named[0], named[-1]))
         if min(abs(y - v) for v in named) < margin:
