@@ -29,6 +29,8 @@ seed the table, learning errors, wall times, weight digests and every trial, and
 range over seeds (``summary``)::
 
     python benchmarks/bench_mtrnn.py --evaluate --seeds 0 1 2 --models runs/bt-models
+
+``--table FILE`` prints a saved evaluation's mean and range over seeds as Markdown.
 """
 
 from __future__ import annotations
@@ -46,7 +48,13 @@ import torch
 
 from gazesim.agents.block_transport.codec import fit_codec
 from gazesim.agents.block_transport.controller import TransportController
-from gazesim.agents.block_transport.evaluation import INTERMEDIATE_TRIALS, PAPER, evaluate, summarise_seeds
+from gazesim.agents.block_transport.evaluation import (
+    INTERMEDIATE_TRIALS,
+    PAPER,
+    evaluate,
+    seeds_table_markdown,
+    summarise_seeds,
+)
 from gazesim.agents.block_transport.experiment import ModelSet, load, weights_digest
 from gazesim.agents.block_transport.experiment import train as train_transport
 from gazesim.agents.block_transport.model import TrainedModel
@@ -194,7 +202,11 @@ def main() -> None:
     ap.add_argument(
         "--intermediate", type=int, default=INTERMEDIATE_TRIALS, help="intermediate trials per basic action"
     )
+    ap.add_argument("--table", default=None, help="print a saved evaluation's table over seeds as Markdown")
     args = ap.parse_args()
+    if args.table is not None:
+        print(seeds_table_markdown(json.loads(Path(args.table).read_text())["summary"]))
+        return
     if args.evaluate:
         run_evaluation(args)
         return

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from mtrnn_helpers import one_torch_thread  # noqa: F401 (fixtures)
 
-from gazesim.agents.block_transport.evaluation import SPLITS, summarise_seeds
+from gazesim.agents.block_transport.evaluation import SPLITS, seeds_table_markdown, summarise_seeds
 from gazesim.agents.block_transport.experiment import ModelSet, train, weights_digest
 from gazesim.agents.block_transport.settings import TransportSettings
 from gazesim.agents.block_transport.task import BlockTransportSpec, BlockTransportTask
@@ -105,6 +105,7 @@ def test_summary_over_seeds_gives_mean_and_range() -> None:
     assert cell["success"] == {"mean": 15.0, "min": 10.0, "max": 19.0}
     assert cell["per_seed"] == {"0": 10, "1": 19, "2": 16} and cell["trials"] == [19, 19, 19]
     assert summary["V"]["paper"] == {"untrained": "15 of 19"}
+    assert "| V | — | 15.0 of 19 (10–19) | — | untrained 15 of 19 |" in seeds_table_markdown(summary)
     with pytest.raises(ValueError, match="at least one seed"):
         summarise_seeds({})
 

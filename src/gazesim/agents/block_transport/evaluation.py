@@ -208,3 +208,26 @@ def summarise_seeds(evaluations: dict[str, dict]) -> dict:
         row["paper"] = tables[0][action].get("paper", {})
         out[action] = row
     return out
+
+
+def seeds_table_markdown(summary: dict) -> str:
+    """:func:`summarise_seeds`'s table as Markdown: per cell the mean success over seeds and its
+    range, beside Jeong et al.'s (2010) figures."""
+
+    def cell(c: dict | None) -> str:
+        if c is None:
+            return "—"
+        n = c["trials"][0] if len(set(c["trials"])) == 1 else "/".join(map(str, c["trials"]))
+        s = c["success"]
+        if s["min"] == s["max"]:
+            return f"{s['min']:.0f} of {n}"
+        return f"{s['mean']:.1f} of {n} ({s['min']:.0f}–{s['max']:.0f})"
+
+    lines = [
+        "| action | trained positions | untrained positions | intermediate positions | Jeong et al. (2010) |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for action, row in summary.items():
+        paper = "; ".join(f"{k} {v}" for k, v in row.get("paper", {}).items())
+        lines.append(f"| {action} | {' | '.join(cell(row.get(s)) for s in SPLITS)} | {paper} |")
+    return "\n".join(lines)
