@@ -28,7 +28,16 @@ from gazesim.agents.visual_search.program import Attending, Program, move_arm, p
 from gazesim.agents.visual_search.robot import Babybot, solve_arm
 from gazesim.attention.image import ImagePipeline, blob_adjacency
 
-__all__ = ["EXPLORE_POINTS", "RECEIVE_POINT", "adjacent_to", "explore", "place_in_hand", "put_down"]
+__all__ = [
+    "EXPLORE_POINTS",
+    "RECEIVE_POINT",
+    "adjacent_to",
+    "explore",
+    "measurable",
+    "object_measurements",
+    "place_in_hand",
+    "put_down",
+]
 
 RECEIVE_POINT = np.array([0.2, 0.12, 0.95])
 """Where the open hand waits for the toy (world frame, in front of the robot's right side)."""
@@ -37,10 +46,21 @@ EXPLORE_POINTS = (
     np.array([0.2, 0.2, 0.95]),
     np.array([0.14, 0.02, 0.97]),
     np.array([0.19, 0.14, 1.03]),
+    np.array([0.05, 0.1, 0.9]),
+    np.array([0.1, 0.22, 0.88]),
+    np.array([0.0, 0.15, 0.92]),
+    np.array([0.08, 0.02, 0.88]),
 )
-"""The four places the hand holds the toy at, close to the eye (about 0.25 m in front of it)."""
-TURNS = (0.0, 35.0, -35.0, 70.0)
+"""The places the hand holds the toy at: four close to the eye (about 0.3 m in front of it,
+Natale et al.'s (2007) "four positions with different orientations and backgrounds"), then four
+low over the table, 0.43-0.48 m from the eye and seen from above, as the search will see the
+toy lying on the table (our addition: a model learned only at 0.3 m and side-on has not seen
+the blobs the toy makes at the search's distances)."""
+TURNS = (0.0, 35.0, -35.0, 70.0, 110.0, -70.0, 160.0, -120.0)
 """How far the wrist turns the toy at each place from the orientation it was given in, degrees."""
+HELD_MARGIN = 0.1
+"""A blob whose depth is more than this beyond the hand's place (metres, by vergence) is not
+the held toy: it is background, and counts for P(M | ~O)."""
 
 
 def _yaw(deg: float) -> np.ndarray:
@@ -99,18 +119,22 @@ def explore(
     pipe: ImagePipeline,
     attending: Attending,
     *,
-    poses: int = 4,
-    frames: int = 5,
-    settle: int = 3,
+    poses: int = 8,
+    frames: int = 4,
+    settle: int = 2,
     look_above: float = 0.0,
     hand_colour: np.ndarray | None = None,
     phase: str = "explore",
 ) -> Program[int]:
     """Hold the toy at ``poses`` places and orientations; train the object model on ``frames``
     frames at each, once the toy is still and fixated: the eye tracks the hand, then moves onto
-    the nearest proto-object. A frame whose fixated blob is background (too large, or a piece of
-    a too-large region) or has the hand's own colour (``hand_colour``, learned while segmenting
-    the hand) is not a view of the object and is skipped. Returns the frames used."""
+    the nearest proto-object. A frame whose fixated blob is background (too large, a piece of a
+    too-large region, or beyond the hand by depth) or has the hand's own colour (``hand_colour``,
+    learned while segmenting the hand) is not a view of the object and is skipped. In a frame,
+    the parts are the blobs adjacent to the fixated one at the held toy's depth, and the
+    background the blobs farther than the hand by :data:`HELD_MARGIN` (the held toy's own
+    blobs that do not touch the central one are neither); the hand's colour is neither.
+    Returns the frames used."""
     size = pipe.lp.shape[0]
     used = 0
     start_yaw = 0.0
@@ -121,9 +145,10 @@ def explore(
     for k, point in enumerate(EXPLORE_POINTS[:poses]):
         bot.body.turn_held(bot.hand, _yaw(start_yaw + TURNS[k % len(TURNS)]))
         q, _ = solve_arm(bot.body, bot.hand, point, bot.q_arm())
-        yield from move_arm(bot, q, phase, ticks=24)
+        yield from move_arm(bot, q, phase, ticks=16)
         yield from track_hand(bot, hand_model, phase, tolerance=0.05, ticks=50, offset=np.array([0.0, look_above]))
-        yield from _onto_the_object(bot, pipe, hand_colour, model.colour_tolerance, phase)
+        near = float(np.linalg.norm(point - bot.body.eye_pose()[0])) + HELD_MARGIN
+        yield from _onto_the_object(bot, pipe, hand_colour, model.colour_tolerance, near, phase)
         pipe.reset()
         for f in range(settle + frames):
             yield phase
@@ -134,32 +159,34 @@ def explore(
                 continue
             blobs = frame.blobs
             centre = blobs.central()
-            if not _object_blobs(blobs, hand_colour, model.colour_tolerance, view)[centre]:
+            ok, held = _held_blobs(blobs, hand_colour, model.colour_tolerance, view, near)
+            if not (ok & held)[centre]:
                 continue  # the eye is on the background or on the hand itself
-            model.observe(
-                blobs.mean_rgb,
-                centre,
-                adjacent_to(blobs.labels, centre, len(blobs)),
-                valid=measurable(blobs, model.colour_tolerance),
-            )
+            model.observe(blobs.mean_rgb, centre, blob_adjacency(blobs.labels), valid=ok, held=held)
             used += 1
     return used
 
 
-NEAR = 0.5
-"""Farther than this from the eye (metres, by vergence) a blob is not the toy in the hand."""
-
-
-def _object_blobs(blobs, hand_colour: np.ndarray | None, tolerance: float, view) -> np.ndarray:
-    """Proto-objects that may be the held object: measurable, near the eye, not the hand's colour."""
+def object_measurements(blobs, tolerance: float, hand_colour: np.ndarray | None) -> np.ndarray:
+    """(n,) bool: the :func:`measurable` blobs not of the hand's colour (the robot knows its
+    hand's colour from segmenting it; a blob of that colour is not taken as evidence for or
+    against an object, in exploration and in search alike)."""
     ok = measurable(blobs, tolerance)
-    h, w = view.depth.shape
-    u = np.clip(np.rint(blobs.anchor[:, 0]).astype(int), 0, w - 1)
-    v = np.clip(np.rint(blobs.anchor[:, 1]).astype(int), 0, h - 1)
-    ok &= view.depth[v, u] < NEAR
     if hand_colour is not None:
         ok &= np.linalg.norm(colour_feature(blobs.mean_rgb) - colour_feature(hand_colour), axis=1) > tolerance
     return ok
+
+
+def _held_blobs(
+    blobs, hand_colour: np.ndarray | None, tolerance: float, view, near: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(measurable and not the hand's colour, nearer than ``near`` metres): the proto-objects
+    that are measurements, and those at the held toy's depth."""
+    ok = object_measurements(blobs, tolerance, hand_colour)
+    h, w = view.depth.shape
+    u = np.clip(np.rint(blobs.anchor[:, 0]).astype(int), 0, w - 1)
+    v = np.clip(np.rint(blobs.anchor[:, 1]).astype(int), 0, h - 1)
+    return ok, view.depth[v, u] < near
 
 
 def _onto_the_object(
@@ -167,6 +194,7 @@ def _onto_the_object(
     pipe: ImagePipeline,
     hand_colour: np.ndarray | None,
     tolerance: float,
+    near: float,
     phase: str,
     *,
     reach: float = 0.35,
@@ -178,7 +206,8 @@ def _onto_the_object(
     yield phase
     view = bot.look(size)
     blobs = pipe.process(view.rgb).blobs
-    ok = _object_blobs(blobs, hand_colour, tolerance, view)
+    ok, held = _held_blobs(blobs, hand_colour, tolerance, view, near)
+    ok &= held
     if ok[blobs.central()] or not ok.any():
         return
     xy = np.stack([(2 * blobs.anchor[:, 0] + 1) / size - 1.0, 1.0 - (2 * blobs.anchor[:, 1] + 1) / size], axis=1)

@@ -36,8 +36,6 @@ approximated by P(M_j | O), exceeds 0.5.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
-
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -87,6 +85,29 @@ def _mask(name: str, value: ArrayLike | None, n: int, default: bool) -> np.ndarr
 
 
 @dataclass(frozen=True)
+class _Frame:
+    """One training frame: B_c's prototype, the parts beside it, and per prototype the
+    background blobs it was beside, out of ``background`` background blobs."""
+
+    centre: int
+    parts: frozenset[int]
+    beside: dict[int, int]
+    background: int
+
+
+def _lidstone(counts: np.ndarray, prototypes: ArrayLike, n: int) -> np.ndarray:
+    """Lidstone's law of succession for a two-valued event, lambda = 1 / n (Natale et al. 2007, eq. 17)."""
+    j = np.asarray(prototypes, dtype=np.int64)
+    if np.any(j >= len(counts)):
+        raise ValueError(f"prototypes: indices beyond the {len(counts)} prototypes")
+    hits = np.zeros(j.shape)
+    known = j >= 0
+    hits[known] = counts[j[known]]
+    lam = 1.0 / max(n, 1)
+    return (hits + lam) / (n + 2.0 * lam)
+
+
+@dataclass(frozen=True)
 class Match:
     """The model matched at one fixation.
 
@@ -123,7 +144,7 @@ class ObjectModel:
         self.threshold = float(threshold)
         self.prototypes = np.zeros((0, 3))
         self._weight = np.zeros(0)
-        self._frames: list[tuple[int, frozenset[int], frozenset[int]]] = []
+        self._frames: list[_Frame] = []
         self._central_colours: list[np.ndarray] = []
 
     # -- prototypes ---------------------------------------------------------------------------
@@ -152,65 +173,106 @@ class ObjectModel:
         """The prototype of the central blob in most training frames: the object's B_c."""
         if not self._frames:
             raise ValueError("the model has no training frames yet")
-        return int(np.bincount([f[0] for f in self._frames]).argmax())
+        return int(np.bincount([f.centre for f in self._frames]).argmax())
 
     @property
     def central_colour(self) -> np.ndarray:
         """The mean colour (RGB) of B_c over its frames (Natale et al. 2007: "the color of the central blob
         B_c will be stored to be used during visual search to bias the salience map")."""
         c = self.central_prototype
-        return np.mean([col for f, col in zip(self._frames, self._central_colours, strict=True) if f[0] == c], axis=0)
+        return np.mean([col for f, col in zip(self._frames, self._central_colours, strict=True) if f.centre == c], axis=0)
 
-    def _consistent(self) -> list[tuple[int, frozenset[int], frozenset[int]]]:
+    def _consistent(self) -> list[_Frame]:
+        if not self._frames:
+            return []
         c = self.central_prototype
-        return [f for f in self._frames if f[0] == c]
+        return [f for f in self._frames if f.centre == c]
 
     @property
     def frames(self) -> int:
         """n: the training frames whose central blob is B_c (Natale et al. 2007 assume B_c "constant across
         fixations"; a frame fixating another part of the object is left out)."""
-        return len(self._consistent()) if self._frames else 0
+        return len(self._consistent())
 
-    def _counts(self, k: Literal[1, 2]) -> np.ndarray:
-        out = np.zeros(len(self.prototypes), np.int64)
-        for f in self._consistent() if self._frames else []:
-            out[list(f[k])] += 1
-        return out
+    @property
+    def background_fixations(self) -> int:
+        """n_b: the background blobs of those frames, each a pseudo-fixation of the background."""
+        return sum(f.background for f in self._consistent())
 
     @property
     def adjacent_counts(self) -> np.ndarray:
-        """Per prototype, the frames in which it was adjacent to B_c."""
-        return self._counts(1)
+        """Per prototype, the frames in which it was adjacent to B_c (a part of the object)."""
+        out = np.zeros(len(self.prototypes), np.int64)
+        for f in self._consistent():
+            out[list(f.parts)] += 1
+        return out
 
     @property
     def apart_counts(self) -> np.ndarray:
-        """Per prototype, the frames in which it was seen apart from B_c."""
-        return self._counts(2)
+        """Per prototype, the background blobs it was adjacent to (its own colour left out)."""
+        out = np.zeros(len(self.prototypes), np.int64)
+        for f in self._consistent():
+            for j, k in f.beside.items():
+                out[j] += k
+        return out
 
     # -- training -----------------------------------------------------------------------------
-    def observe(self, colours: ArrayLike, central: int, adjacent: ArrayLike, *, valid: ArrayLike | None = None) -> None:
-        """Count one training frame (the object held and fixated).
+    def observe(
+        self,
+        colours: ArrayLike,
+        central: int,
+        pairs: ArrayLike,
+        *,
+        valid: ArrayLike | None = None,
+        held: ArrayLike | None = None,
+    ) -> None:
+        """Count one training frame (the object held and fixated; Natale et al. 2007, eq. 16-17).
+
+        The parts (the measurements M_i of eq. 16, "B_i given B_c and B_i adjacent to B_c")
+        are the valid blobs adjacent to the central one that are of the held object, less those
+        of the central blob's own colour (another face of B_c is B_c, not a blob beside it).
+        The background is the valid blobs that are not of the held object; each is a
+        pseudo-fixation of the background, and the colours adjacent to it (its own left out)
+        are the measurements M_i given ~O: the same pairs, B_i beside a fixated blob, measured
+        off the object.
 
         Parameters
         ----------
         colours : (n, 3) the frame's blob colours (mean RGB, 0-255)
         central : int, the row of the fixated central blob
-        adjacent : (n,) bool, blobs adjacent to it
-        valid : (n,) bool, the proto-objects (too small and too large blobs are left out)
+        pairs : (m, 2) int, the rows of adjacent blobs (:func:`~gazesim.attention.image.blob_adjacency`)
+        valid : (n,) bool, the proto-objects that are measurements (default: all)
+        held : (n,) bool, the blobs of the held object (e.g. by depth; default: the central
+            blob and those adjacent to it, Natale et al.'s (2007) "the blobs not adjacent to the
+            central blob" being the rest)
         """
         c = _colours("colours", colours)
         n = len(c)
         if not 0 <= central < n:
             raise ValueError(f"central={central!r}: out of range for {n} blobs")
-        adj = _mask("adjacent", adjacent, n, False)
+        pr = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+        if pr.size and (pr.min() < 0 or pr.max() >= n):
+            raise ValueError(f"pairs: rows out of range for {n} blobs")
         ok = _mask("valid", valid, n, True)
-        centre = int(self.assign(c[central : central + 1], grow=True)[0])
+        adj = np.zeros((n, n), bool)
+        adj[pr[:, 0], pr[:, 1]] = adj[pr[:, 1], pr[:, 0]] = True
+        obj = _mask("held", held, n, True) if held is not None else adj[central].copy()
+        obj[central] = True
+        protos = np.full(n, -1, np.int64)
+        protos[central] = self.assign(c[central : central + 1], grow=True)[0]
+        rest = np.flatnonzero(ok)
+        rest = rest[rest != central]
+        protos[rest] = self.assign(c[rest], grow=True)
+        centre = int(protos[central])
         self._central_colours.append(c[central].copy())
-        others = ok.copy()
-        others[central] = False
-        protos = self.assign(c[others], grow=True)
-        near = adj[others]
-        self._frames.append((centre, frozenset(protos[near].tolist()), frozenset(protos[~near].tolist())))
+        near = adj[central] & ok & obj
+        parts = {int(j) for j in protos[near] if j != centre}
+        back = ok & ~obj
+        beside: dict[int, int] = {}
+        for b in np.flatnonzero(back):
+            for j in {int(j) for j in protos[adj[b] & back] if j != protos[b]}:
+                beside[j] = beside.get(j, 0) + 1
+        self._frames.append(_Frame(centre, frozenset(parts), beside, int(back.sum())))
 
     # -- probabilities ------------------------------------------------------------------------
     @property
@@ -219,31 +281,47 @@ class ObjectModel:
         return 1.0 / max(self.frames, 1)
 
     def p_given_object(self, prototypes: ArrayLike) -> np.ndarray:
-        """P(M_j | O) of eq. 17 for prototype indices (-1: a colour never seen: lambda-only)."""
-        return self._lidstone(self.adjacent_counts, prototypes)
+        """P(M_j | O) of eq. 17: (frames with j beside B_c + lambda) / (n + 2 lambda), lambda = 1 / n
+        (Natale et al. 2007, eq. 17; -1, a colour never seen: lambda only)."""
+        return _lidstone(self.adjacent_counts, prototypes, self.frames)
 
     def p_given_background(self, prototypes: ArrayLike) -> np.ndarray:
-        """P(M_j | ~O) of eq. 17, from the blobs seen apart from the central one."""
-        return self._lidstone(self.apart_counts, prototypes)
-
-    def _lidstone(self, counts: np.ndarray, prototypes: ArrayLike) -> np.ndarray:
-        j = np.asarray(prototypes, dtype=np.int64)
-        if np.any(j >= len(counts)):
-            raise ValueError(f"prototypes: indices beyond the {len(counts)} prototypes")
-        hits = np.zeros(j.shape)
-        known = j >= 0
-        hits[known] = counts[j[known]]
-        lam = self.smoothing
-        return (hits + lam) / (self.frames + 2.0 * lam)
+        """P(M_j | ~O) of eq. 17 over the background pseudo-fixations: (background blobs with j beside
+        them + lambda_b) / (n_b + 2 lambda_b), lambda_b = 1 / n_b (Natale et al. 2007, eq. 17)."""
+        return _lidstone(self.apart_counts, prototypes, self.background_fixations)
 
     def posterior(self, prototypes: ArrayLike) -> float:
-        """P(O | M_1..M_k) of eq. 15 with independent measurements and P(O) = P(~O) = 1/2."""
+        """P(O | M_1..M_k) of eq. 15 with independent measurements and P(O) = P(~O) = 1/2
+        (Natale et al. 2007, eq. 15-16); colours never seen in training (-1) say nothing."""
         j = np.unique(np.asarray(prototypes, dtype=np.int64))
+        j = j[j >= 0]
         if j.size == 0:
             return 0.5
         log_o = np.log(self.p_given_object(j)).sum()
         log_b = np.log(self.p_given_background(j)).sum()
         return float(1.0 / (1.0 + np.exp(log_b - log_o)))
+
+    def background_similarity(self) -> float:
+        """How alike the object's parts and the background are, to this model, in [0, 1].
+
+        The mean, over the parts (the prototypes ever seen adjacent to B_c, B_c's own colour
+        left out), of the Bhattacharyya coefficient between the two-valued distributions
+        P(M_j | O) and P(M_j | ~O) of eq. 17: sqrt(p q) + sqrt((1 - p)(1 - q)). 1 means the
+        part is as likely beside a background blob as beside B_c (it says nothing), 0 that it
+        tells them apart for sure; NaN for a model with no parts. Our measure of Natale et al.'s
+        (2007) "more similar (by virtue of its color and number of blobs) to the background".
+        """
+        parts = np.flatnonzero(self.adjacent_counts > 0)
+        if not parts.size:
+            return float("nan")
+        p, q = self.p_given_object(parts), self.p_given_background(parts)
+        return float(np.mean(np.sqrt(p * q) + np.sqrt((1 - p) * (1 - q))))
+
+    @property
+    def parts_per_frame(self) -> float:
+        """The mean number of distinct parts (prototypes adjacent to B_c) per training frame."""
+        frames = self._consistent()
+        return float(np.mean([len(f.parts) for f in frames])) if frames else 0.0
 
     # -- at a fixation ------------------------------------------------------------------------
     def match(self, colours: ArrayLike, central: int, adjacent: ArrayLike, *, valid: ArrayLike | None = None) -> Match:
@@ -260,13 +338,14 @@ class ObjectModel:
         near[central] = False
         protos = self.assign(c[near])
         central_ok = bool(self.assign(c[central : central + 1])[0] == self.central_prototype)
-        p = self.posterior(protos) if central_ok else 0.0
+        parts = protos[protos != self.central_prototype]  # B_c's own colour is not a part
+        p = self.posterior(parts) if central_ok else 0.0
         figure = np.zeros(n, bool)
         if central_ok:
             figure[central] = True
             rows = np.flatnonzero(near)
-            figure[rows] = self.p_given_object(protos) > 0.5
-        distinct = tuple(int(v) for v in np.unique(protos))
+            figure[rows] = (self.p_given_object(protos) > 0.5) | (protos == self.central_prototype)
+        distinct = tuple(int(v) for v in np.unique(parts))
         return Match(
             probability=p,
             central_matches=central_ok,

@@ -12,16 +12,34 @@ every ``train_every`` samples retrains on all of them.
 One hidden layer of sigmoid units, a linear output, inputs and outputs scaled by fixed offsets
 and spans (the robot knows its joints' ranges), full-batch Adam on the mean squared error.
 Weights are drawn from the numpy Generator given (Glorot-uniform), never from torch's global
-generator; CPU float64 throughout, so a run is the same for the same seed.
+generator; CPU float64 on one thread throughout (:func:`one_thread`), so a run is the same for
+the same seed on any machine (a multi-threaded BLAS splits these small products differently
+with the thread count, and on a loaded machine spends most of its time waiting).
 """
 
 from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 import numpy as np
 import torch
 from numpy.typing import ArrayLike
 
-__all__ = ["OnlineRegressor"]
+__all__ = ["OnlineRegressor", "one_thread"]
+
+
+@contextmanager
+def one_thread() -> Iterator[None]:
+    """Run torch on one intra-op thread inside the block, restoring the count after it."""
+    before = torch.get_num_threads()
+    if before != 1:
+        torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        if before != 1:
+            torch.set_num_threads(before)
 
 
 class OnlineRegressor:
@@ -87,7 +105,7 @@ class OnlineRegressor:
     def predict(self, x: ArrayLike) -> np.ndarray:
         """The network's output for input(s) x, (n_in,) or (m, n_in), in output units."""
         xa = np.asarray(x, dtype=np.float64)
-        with torch.no_grad():
+        with torch.no_grad(), one_thread():
             y = self._forward(torch.from_numpy((xa - self._xo) / self._xs)).numpy()
         return y * self._ys + self._yo
 
@@ -112,9 +130,10 @@ class OnlineRegressor:
         y = torch.from_numpy((np.array(self._y) - self._yo) / self._ys)
         opt = torch.optim.Adam(self._params, lr=self.lr)
         loss = torch.tensor(float("nan"))
-        for _ in range(self.epochs if epochs is None else int(epochs)):
-            opt.zero_grad()
-            loss = torch.mean((self._forward(x) - y) ** 2)
-            loss.backward()
-            opt.step()
+        with one_thread():
+            for _ in range(self.epochs if epochs is None else int(epochs)):
+                opt.zero_grad()
+                loss = torch.mean((self._forward(x) - y) ** 2)
+                loss.backward()
+                opt.step()
         return float(loss.detach())

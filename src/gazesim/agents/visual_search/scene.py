@@ -59,8 +59,12 @@ def toy_car() -> ToyConfig:
 
 
 def toy_airplane() -> ToyConfig:
-    """The low-visibility toy: a blue fuselage, wings and tail of a pale khaki close to the table."""
-    tan = (0.7, 0.66, 0.56)
+    """The low-visibility toy: a blue fuselage, wings and tail of a pale olive close to the table.
+
+    The wings' colour is unsaturated and dark, like the table's, but not the robot's skin
+    colour: a part of the hand's colour is not learnable by a robot that leaves its own hand out
+    of what it learns about the object it holds."""
+    tan = (0.62, 0.62, 0.45)
     parts = [
         ToyPartConfig(size=(0.13, 0.045, 0.04), offset=(0.0, 0.0, 0.03), colour=BLUE),
         ToyPartConfig(size=(0.05, 0.2, 0.008), offset=(0.01, 0.0, 0.014), colour=tan),

@@ -28,10 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from gazesim.agents.visual_search.development import BodySchema
-from gazesim.agents.visual_search.exploration import adjacent_to, measurable
+from gazesim.agents.visual_search.exploration import adjacent_to, object_measurements
 from gazesim.agents.visual_search.internal_models import arm_posture, reduced_arm
 from gazesim.agents.visual_search.jacobian import closed_loop_approach
-from gazesim.agents.visual_search.object_model import ObjectModel
+from gazesim.agents.visual_search.object_model import Match, ObjectModel
 from gazesim.agents.visual_search.program import Attending, Program, move_arm, park_arm, unpark_arm, wait
 from gazesim.agents.visual_search.robot import Babybot, View
 from gazesim.agents.visual_search.scene import WORKSPACE
@@ -52,7 +52,9 @@ class Detection:
     probability: float
     view: View | None
     trace: tuple[dict, ...] = ()
-    """Per fixation: what was fixated, whether it was B_c's colour, P(O | M)."""
+    """Per fixation after a saccade: the saccade's number, what was fixated (pybullet's mask at
+    the image centre) and whose blob was matched, whether it was B_c's colour, the parts seen
+    around it, P(O | M), the verdict, the saccade winner's saliency."""
 
 
 def blob_places(view: View, frame: BlobFrame) -> np.ndarray:
@@ -68,28 +70,56 @@ def blob_places(view: View, frame: BlobFrame) -> np.ndarray:
     return view.pose.position + rays * depth[:, None]
 
 
+IOR_COLOUR = 80.0
+"""RGB distance (0-255) within which a blob at an inhibited place still shows the colour
+recorded there (Natale et al. 2007 do not give it): a block's faces differ by about 60 between
+the light and the shade, and the blob seen in the periphery takes a face the fovea did not."""
+IOR_PLACE = 0.05
+"""Metres within which a blob is at an inhibited place: the points a blob's anchor falls on
+differ by a few centimetres from one viewpoint to another; objects lie farther apart."""
+
 START_GAZE = (-0.3, 0.16)
 """Where on the table the eye is when a search starts: the empty far end, beyond the
 workspace, so that finding the toy takes at least one saccade."""
 
 
-def _match_here(model: ObjectModel, blobs, centre: int):
-    """The model matched at the fixation: on the fixated blob, or, when that is not B_c's
-    colour, on a blob of B_c's colour next to it (Natale et al. 2007: "the model of the object is matched
-    against the blob that is being fixated and its surrounding"); the best match."""
-    valid = measurable(blobs, model.colour_tolerance)
-    n = len(blobs)
-    best = model.match(blobs.mean_rgb, centre, adjacent_to(blobs.labels, centre, n), valid=valid)
-    row = centre
-    if best.central_matches:
-        return best, row
-    around = np.flatnonzero(adjacent_to(blobs.labels, centre, n) & valid)
-    same = around[model.assign(blobs.mean_rgb[around]) == model.central_prototype] if len(around) else around
-    for k in same:
-        m = model.match(blobs.mean_rgb, int(k), adjacent_to(blobs.labels, int(k), n), valid=valid)
-        if m.probability > best.probability:
-            best, row = m, int(k)
-    return best, row
+def _match_here(model: ObjectModel, blobs, hand_colour: np.ndarray | None = None) -> tuple[Match, int]:
+    """The model matched at the fovea: the fixated blob as B_c and the blobs around it
+    (Natale et al. 2007: "after the saccade the model of the object is matched against the
+    blob that is being fixated and its surrounding"). Returns the match and the blob's row."""
+    centre = blobs.central()
+    valid = object_measurements(blobs, model.colour_tolerance, hand_colour)
+    return model.match(blobs.mean_rgb, centre, adjacent_to(blobs.labels, centre, len(blobs)), valid=valid), centre
+
+
+def _inhibited(ior: BlobIOR, colours: np.ndarray, places: np.ndarray) -> np.ndarray:
+    """(n,) bool: the blobs at a place of the IOR list that show the colour stored for it
+    (Natale et al. 2007, "IOR"). :meth:`BlobIOR.inhibited` releases the records whose place now
+    shows another colour and gives each record one blob; every blob at a listed place with its
+    colour is inhibited here, so that a block seen as two faces is not visited face by face."""
+    out = ior.inhibited(colours, places)
+    where, colour = ior.list.positions, ior.list.colours
+    if len(where):
+        with np.errstate(invalid="ignore"):
+            near = np.linalg.norm(places[:, None, :] - where[None, :, :], axis=2) <= IOR_PLACE
+            same = np.linalg.norm(colours[:, None, :] - colour[None, :, :], axis=2) <= IOR_COLOUR
+        out |= (near & same).any(axis=1)
+    return out
+
+
+def _corrective(model: ObjectModel, blobs, centre: int, hand_colour: np.ndarray | None) -> np.ndarray:
+    """(n,) bool: the blobs of B_c's colour next to the fixated blob, when that is a
+    proto-object (not the table) of another colour: the targets of a corrective saccade (our
+    choice: a saccade that lands on the toy's other part is followed by a small one onto the
+    part the model is of; it counts as a saccade, and the model is matched after it)."""
+    valid = object_measurements(blobs, model.colour_tolerance, hand_colour)
+    out = np.zeros(len(blobs), bool)
+    if not valid[centre]:
+        return out
+    around = np.flatnonzero(adjacent_to(blobs.labels, centre, len(blobs)) & valid)
+    if len(around):
+        out[around[model.assign(blobs.mean_rgb[around]) == model.central_prototype]] = True
+    return out
 
 
 def _blob_object(bot: Babybot, view: View, frame: BlobFrame, pipe: ImagePipeline, row: int) -> str:
@@ -142,10 +172,12 @@ def search(
     max_saccades: int = 12,
     settle: int = 3,
     rng: np.random.Generator,
+    hand_colour: np.ndarray | None = None,
     phase: str = "search",
 ) -> Program[Detection]:
-    """Saccade from blob to blob until the object model matches at the fixation. Returns a Detection."""
-    ior = BlobIOR(5, position_tolerance=0.04)
+    """Saccade from blob to blob until the object model matches at the fovea after a saccade
+    (none before the first: the search starts on the empty table). Returns a Detection."""
+    ior = BlobIOR(5, colour_tolerance=IOR_COLOUR, position_tolerance=IOR_PLACE)
     target = opponent_colour(model.central_colour)  # B_c's colour in the opponent space of eq. 7
     top = bot.world.table_top
     (x0, x1), (y0, y1) = WORKSPACE
@@ -157,21 +189,30 @@ def search(
         frame, view = yield from _observe(bot, pipe, target, attending, settle, phase)
         blobs = frame.blobs
         centre = blobs.central()
-        match, row = _match_here(model, blobs, centre)
-        seen = _blob_object(bot, view, frame, pipe, row)
-        trace.append(
-            {
-                "fixated": attending.target,
-                "blob_of": seen,
-                "central": match.central_matches,
-                "probability": round(match.probability, 4),
-            }
-        )
-        if match.detected or saccades >= max_saccades:
-            return Detection(match.detected, saccades, seen, match.probability, view, tuple(trace))
+        if saccades:  # the model is matched after a saccade, at the blob it brought to the fovea
+            match, row = _match_here(model, blobs, hand_colour)
+            seen = _blob_object(bot, view, frame, pipe, row)
+            trace.append(
+                {
+                    "saccade": saccades,
+                    "fixated": attending.target,
+                    "blob_of": seen,
+                    "central": match.central_matches,
+                    "parts": len(match.prototypes),
+                    "probability": round(match.probability, 4),
+                    "detected": match.detected,
+                    "saliency": round(attending.saliency, 4),
+                }
+            )
+            if match.detected or saccades >= max_saccades:
+                return Detection(match.detected, saccades, seen, match.probability, view, tuple(trace))
         places = blob_places(view, frame)
-        eligible = ~ior.inhibited(blobs.mean_rgb, places) & _on_table(places, bot.world)
+        eligible = ~_inhibited(ior, blobs.mean_rgb, places) & _on_table(places, bot.world)
         eligible[centre] = False
+        if saccades and not match.central_matches:
+            beside = _corrective(model, blobs, centre, hand_colour) & eligible
+            if beside.any():  # a corrective saccade: the eye landed beside B_c's colour
+                eligible = beside
         k, _ = next_saccade(frame, eligible=eligible)
         if k < 0 or not np.isfinite(places[k]).all():
             point = np.array([rng.uniform(x0, x1), rng.uniform(y0, y1), top])

@@ -28,9 +28,9 @@ class SessionConfig:
     """The parameters of a session (Natale et al. 2007 leave most of them open)."""
 
     image_size: int = 128
-    explore_poses: int = 4
-    frames_per_pose: int = 5
-    settle_frames: int = 3
+    explore_poses: int = 8
+    frames_per_pose: int = 4
+    settle_frames: int = 2
     max_saccades: int = 12
     max_trials: int = 2
     colour_tolerance: float = 0.25
@@ -62,6 +62,10 @@ class SessionResult:
     end_s: float
     searches: tuple[tuple[dict, ...], ...] = ()
     """Each trial's search: per fixation, what the eye landed on and the model's verdict."""
+    background_similarity: float | None = None
+    """The object model's :meth:`~ObjectModel.background_similarity` (None: no parts)."""
+    parts_per_frame: float = 0.0
+    """The object model's :attr:`~ObjectModel.parts_per_frame`."""
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -127,7 +131,14 @@ def run_session(
         for trial in range(1, cfg.max_trials + 1):
             trials = trial
             found = yield from search(
-                bot, model, pipe, attending, max_saccades=cfg.max_saccades, settle=cfg.settle_frames, rng=rng
+                bot,
+                model,
+                pipe,
+                attending,
+                max_saccades=cfg.max_saccades,
+                settle=cfg.settle_frames,
+                rng=rng,
+                hand_colour=schema.hand_colour,
             )
             traces.append(list(found.trace))
             if trial == 1:
@@ -166,4 +177,10 @@ def run_session(
         start_s=float(start),
         end_s=float(world.time),
         searches=tuple(tuple(t) for t in traces),
+        background_similarity=_finite_or_none(model.background_similarity() if used else float("nan")),
+        parts_per_frame=float(model.parts_per_frame) if used else 0.0,
     )
+
+
+def _finite_or_none(v: float) -> float | None:
+    return float(v) if math.isfinite(v) else None
