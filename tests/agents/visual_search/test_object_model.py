@@ -36,12 +36,11 @@ def test_lidstone_counts_by_hand():
     a, b, c, d, e = m.assign([A, B, C, D, E])
     # parts: B in frames 1, 2; C in 3; D in 4; A's own shade and the held E apart from A are not parts
     assert m.adjacent_counts[[a, b, c, d, e]].tolist() == [0, 2, 1, 1, 0]
-    # background pseudo-fixations: 2 + 3 + 1 + 1 = 7; beside them C 2, D 3, E 1 (never B, never A)
-    assert m.background_fixations == 7
-    assert m.apart_counts[[a, b, c, d, e]].tolist() == [0, 0, 2, 3, 1]
-    # (count + lambda) / (n + 2 lambda): n + 2 lambda = 4.5; n_b + 2 lambda_b = 7 + 2/7 = 51/7
+    # beside a background blob: C in frames 1, 2; D in 1, 2; E in 2 (never B: beside only held C)
+    assert m.apart_counts[[a, b, c, d, e]].tolist() == [0, 0, 2, 2, 1]
+    # (count + lambda) / (n + 2 lambda): n + 2 lambda = 4.5
     np.testing.assert_allclose(m.p_given_object([b, c, d, e]), [2.25 / 4.5, 1.25 / 4.5, 1.25 / 4.5, 0.25 / 4.5])
-    np.testing.assert_allclose(m.p_given_background([b, c, d, e]), [1 / 51, 15 / 51, 22 / 51, 8 / 51])
+    np.testing.assert_allclose(m.p_given_background([b, c, d, e]), [0.25 / 4.5, 2.25 / 4.5, 2.25 / 4.5, 1.25 / 4.5])
     np.testing.assert_allclose(m.p_given_object([-1]), [0.25 / 4.5])  # a colour never seen: lambda only
     np.testing.assert_allclose(m.central_colour, A)
 
@@ -49,10 +48,9 @@ def test_lidstone_counts_by_hand():
 def test_posterior_by_hand():
     m = trained()
     b, c, d = m.assign([B, C, D])
-    assert m.posterior([b]) == pytest.approx(0.5 / (0.5 + 1 / 51))  # 51/53
-    p_o, p_b = 0.5 * 1.25 / 4.5, (1 / 51) * (22 / 51)
-    assert m.posterior([b, d]) == pytest.approx(p_o / (p_o + p_b))
-    assert m.posterior([c]) == pytest.approx((1.25 / 4.5) / (1.25 / 4.5 + 15 / 51))
+    assert m.posterior([b]) == pytest.approx(2.25 / 2.5)  # the B factors: 2.25 against 0.25
+    assert m.posterior([b, d]) == pytest.approx(2.25 * 1.25 / (2.25 * 1.25 + 0.25 * 2.25))  # 5/6
+    assert m.posterior([c]) == pytest.approx(1.25 / 3.5)
     assert m.posterior([b, b]) == m.posterior([b])  # one measurement per prototype
     assert m.posterior([b, -1]) == pytest.approx(m.posterior([b]))  # unknown colours say nothing
     assert m.posterior([]) == 0.5  # P(O) = P(~O)
@@ -108,7 +106,9 @@ def test_detection_and_figure_ground_segmentation():
     # fixating A with B and D around it, an unknown colour too, C far away
     unknown = (20.0, 200, 200)
     hit = m.match([A, B, D, unknown, C], 0, [False, True, True, True, False])
-    assert hit.central_matches and hit.probability == pytest.approx(m.posterior([b, d])) and hit.detected
+    assert hit.central_matches and hit.probability == pytest.approx(5 / 6) == pytest.approx(m.posterior([b, d]))
+    assert not hit.detected  # 5/6 is under this model's threshold, 0.9
+    assert hit.prototypes == (-1, b, d)
     assert hit.figure.tolist() == [True, False, False, False, False]  # eq. 18: P(B|O) = 0.5 is not > 0.5
     # the background colour C next to A: not the object
     miss = m.match([A, C], 0, [False, True])

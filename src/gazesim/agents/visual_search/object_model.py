@@ -86,13 +86,12 @@ def _mask(name: str, value: ArrayLike | None, n: int, default: bool) -> np.ndarr
 
 @dataclass(frozen=True)
 class _Frame:
-    """One training frame: B_c's prototype, the parts beside it, and per prototype the
-    background blobs it was beside, out of ``background`` background blobs."""
+    """One training frame: B_c's prototype, the parts beside it, the prototypes seen beside a
+    background blob."""
 
     centre: int
     parts: frozenset[int]
-    beside: dict[int, int]
-    background: int
+    beside: frozenset[int]
 
 
 def _lidstone(counts: np.ndarray, prototypes: ArrayLike, n: int) -> np.ndarray:
@@ -195,11 +194,6 @@ class ObjectModel:
         return len(self._consistent())
 
     @property
-    def background_fixations(self) -> int:
-        """n_b: the background blobs of those frames, each a pseudo-fixation of the background."""
-        return sum(f.background for f in self._consistent())
-
-    @property
     def adjacent_counts(self) -> np.ndarray:
         """Per prototype, the frames in which it was adjacent to B_c (a part of the object)."""
         out = np.zeros(len(self.prototypes), np.int64)
@@ -209,11 +203,10 @@ class ObjectModel:
 
     @property
     def apart_counts(self) -> np.ndarray:
-        """Per prototype, the background blobs it was adjacent to (its own colour left out)."""
+        """Per prototype, the frames in which it was beside a background blob (of another hue)."""
         out = np.zeros(len(self.prototypes), np.int64)
         for f in self._consistent():
-            for j, k in f.beside.items():
-                out[j] += k
+            out[list(f.beside)] += 1
         return out
 
     # -- training -----------------------------------------------------------------------------
@@ -231,10 +224,9 @@ class ObjectModel:
         The parts (the measurements M_i of eq. 16, "B_i given B_c and B_i adjacent to B_c")
         are the valid blobs adjacent to the central one that are of the held object, less those
         of the central blob's own colour (another face of B_c is B_c, not a blob beside it).
-        The background is the valid blobs that are not of the held object; each is a
-        pseudo-fixation of the background, and the colours adjacent to it (its own left out)
-        are the measurements M_i given ~O: the same pairs, B_i beside a fixated blob, measured
-        off the object.
+        The background is the valid blobs that are not of the held object: a colour seen beside
+        a background blob (of another hue) in the frame is a measurement given ~O, the same
+        pair, B_i beside a blob, measured off the object; like P(M | O), P(M | ~O) counts frames.
 
         Parameters
         ----------
@@ -265,14 +257,20 @@ class ObjectModel:
         protos[rest] = self.assign(c[rest], grow=True)
         centre = int(protos[central])
         self._central_colours.append(c[central].copy())
-        near = adj[central] & ok & obj
-        parts = {int(j) for j in protos[near] if j != centre}
+        feats = colour_feature(c)
+        near = adj[central] & ok & obj & ~self._same_hue(feats, feats[central])
+        parts = {int(j) for j in protos[near]}
         back = ok & ~obj
-        beside: dict[int, int] = {}
+        beside: set[int] = set()
         for b in np.flatnonzero(back):
-            for j in {int(j) for j in protos[adj[b] & back] if j != protos[b]}:
-                beside[j] = beside.get(j, 0) + 1
-        self._frames.append(_Frame(centre, frozenset(parts), beside, int(back.sum())))
+            beside.update(int(j) for j in protos[adj[b] & back & ~self._same_hue(feats, feats[b])])
+        self._frames.append(_Frame(centre, frozenset(parts), frozenset(beside)))
+
+    def _same_hue(self, feats: np.ndarray, ref: np.ndarray) -> np.ndarray:
+        """(n,) bool: the colours (:func:`colour_feature` rows) whose chromaticity is within the
+        tolerance of ``ref``'s: the same colour in another shade (a face of a blob turned from
+        the light is that blob, not a blob beside it)."""
+        return np.linalg.norm(feats[:, :2] - ref[:2], axis=1) <= self.colour_tolerance
 
     # -- probabilities ------------------------------------------------------------------------
     @property
@@ -286,9 +284,9 @@ class ObjectModel:
         return _lidstone(self.adjacent_counts, prototypes, self.frames)
 
     def p_given_background(self, prototypes: ArrayLike) -> np.ndarray:
-        """P(M_j | ~O) of eq. 17 over the background pseudo-fixations: (background blobs with j beside
-        them + lambda_b) / (n_b + 2 lambda_b), lambda_b = 1 / n_b (Natale et al. 2007, eq. 17)."""
-        return _lidstone(self.apart_counts, prototypes, self.background_fixations)
+        """P(M_j | ~O) of eq. 17: (frames with j beside a background blob + lambda) / (n + 2 lambda),
+        lambda = 1 / n (Natale et al. 2007, eq. 17)."""
+        return _lidstone(self.apart_counts, prototypes, self.frames)
 
     def posterior(self, prototypes: ArrayLike) -> float:
         """P(O | M_1..M_k) of eq. 15 with independent measurements and P(O) = P(~O) = 1/2
@@ -338,13 +336,14 @@ class ObjectModel:
         near[central] = False
         protos = self.assign(c[near])
         central_ok = bool(self.assign(c[central : central + 1])[0] == self.central_prototype)
-        parts = protos[protos != self.central_prototype]  # B_c's own colour is not a part
+        own = self._same_hue(colour_feature(c[near]), self.prototypes[self.central_prototype])
+        parts = protos[~own]  # B_c's own colour, in any shade, is not a part
         p = self.posterior(parts) if central_ok else 0.0
         figure = np.zeros(n, bool)
         if central_ok:
             figure[central] = True
             rows = np.flatnonzero(near)
-            figure[rows] = (self.p_given_object(protos) > 0.5) | (protos == self.central_prototype)
+            figure[rows] = (self.p_given_object(protos) > 0.5) | own
         distinct = tuple(int(v) for v in np.unique(parts))
         return Match(
             probability=p,

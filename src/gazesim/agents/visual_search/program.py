@@ -73,13 +73,13 @@ def move_arm(bot: Babybot, target: np.ndarray, phase: str, *, ticks: int, settle
     yield from wait(phase, lambda: bot.still(head=np.inf), ticks=settle)
 
 
-def park_arm(bot: Babybot, phase: str, *, ticks: int = 16) -> Program[None]:
+def park_arm(bot: Babybot, phase: str, *, ticks: int = 12) -> Program[None]:
     """Put the arm beside the body, out of sight: forearm out to the side, then down."""
     for q in PARKED:
         yield from move_arm(bot, q, phase, ticks=ticks, settle=10)
 
 
-def unpark_arm(bot: Babybot, phase: str, *, ticks: int = 16) -> Program[None]:
+def unpark_arm(bot: Babybot, phase: str, *, ticks: int = 12) -> Program[None]:
     """From the parking place back to the bent arm in front, forearm raised."""
     yield from move_arm(bot, PARKED[0], phase, ticks=ticks, settle=10)
     yield from move_arm(bot, np.array([-0.6, 0.0, 0.0, -2.0]), phase, ticks=ticks, settle=10)

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gazesim.agents.visual_search.development import BodySchema
-from gazesim.agents.visual_search.exploration import adjacent_to, object_measurements
+from gazesim.agents.visual_search.exploration import adjacent_to, measurable, object_measurements
 from gazesim.agents.visual_search.internal_models import arm_posture, reduced_arm
 from gazesim.agents.visual_search.jacobian import closed_loop_approach
 from gazesim.agents.visual_search.object_model import Match, ObjectModel
@@ -107,18 +107,29 @@ def _inhibited(ior: BlobIOR, colours: np.ndarray, places: np.ndarray) -> np.ndar
     return out
 
 
-def _corrective(model: ObjectModel, blobs, centre: int, hand_colour: np.ndarray | None) -> np.ndarray:
-    """(n,) bool: the blobs of B_c's colour next to the fixated blob, when that is a
-    proto-object (not the table) of another colour: the targets of a corrective saccade (our
-    choice: a saccade that lands on the toy's other part is followed by a small one onto the
-    part the model is of; it counts as a saccade, and the model is matched after it)."""
+CORRECTIVE_REACH = 0.15
+"""How near the fovea (normalised image units) a blob of B_c's colour must be for a corrective
+saccade when the eye has landed on the table beside it."""
+
+
+def _corrective(
+    model: ObjectModel, blobs, centre: int, hand_colour: np.ndarray | None, size: int
+) -> np.ndarray:
+    """(n,) bool: the targets of a corrective saccade, the blobs of B_c's colour next to the
+    fixated blob when that is of another colour: any, when the fixated blob is a proto-object
+    (the eye landed on the toy's other part), those within :data:`CORRECTIVE_REACH` of the
+    fovea when it is a piece of the table (the eye landed just beside the blob it aimed at).
+    Our choice: a saccade that misses is followed by a small one onto the part the model is of;
+    it counts as a saccade, and the model is matched after it, at the fovea."""
     valid = object_measurements(blobs, model.colour_tolerance, hand_colour)
-    out = np.zeros(len(blobs), bool)
+    around = adjacent_to(blobs.labels, centre, len(blobs)) & valid
     if not valid[centre]:
-        return out
-    around = np.flatnonzero(adjacent_to(blobs.labels, centre, len(blobs)) & valid)
-    if len(around):
-        out[around[model.assign(blobs.mean_rgb[around]) == model.central_prototype]] = True
+        xy = (2.0 * blobs.anchor + 1.0) / size - 1.0
+        around &= np.hypot(xy[:, 0], xy[:, 1]) <= CORRECTIVE_REACH
+    out = np.zeros(len(blobs), bool)
+    rows = np.flatnonzero(around)
+    if len(rows):
+        out[rows[model.assign(blobs.mean_rgb[rows]) == model.central_prototype]] = True
     return out
 
 
@@ -208,10 +219,12 @@ def search(
                 return Detection(match.detected, saccades, seen, match.probability, view, tuple(trace))
         places = blob_places(view, frame)
         eligible = ~_inhibited(ior, blobs.mean_rgb, places) & _on_table(places, bot.world)
+        eligible &= measurable(blobs, model.colour_tolerance)  # proto-objects, not pieces of the table
         eligible[centre] = False
         if saccades and not match.central_matches:
-            beside = _corrective(model, blobs, centre, hand_colour) & eligible
-            if beside.any():  # a corrective saccade: the eye landed beside B_c's colour
+            beside = _corrective(model, blobs, centre, hand_colour, view.size[0]) & _on_table(places, bot.world)
+            beside[centre] = False
+            if beside.any():  # a corrective saccade: the eye landed beside the blob it aimed at
                 eligible = beside
         k, _ = next_saccade(frame, eligible=eligible)
         if k < 0 or not np.isfinite(places[k]).all():

@@ -6,6 +6,9 @@ blob is tagged with its mean colour (the colour-quantised image, smoothed into t
 blobs too small or too large are discarded from the saliency computation.
 
 The log-polar image wraps around its sectors: a basin that crosses the seam gets one label.
+The per-cell loops (each cell's drain, the sinks, the labels' raster order, the per-blob sums
+and boxes) are compiled with numba; they add and compare in the order numpy did, so the
+outputs are the same to the bit.
 """
 
 from __future__ import annotations
@@ -13,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 from scipy import ndimage as ndi
@@ -63,8 +67,7 @@ def watershed_blobs(edges: ArrayLike, *, marker_level: float = 24.0) -> np.ndarr
     if n_ground:
         ground = _merge(ground, np.stack([ground[:, 0], ground[:, -1]], axis=1))
     idx, neighbours = _neighbours(rings, sectors)
-    heights = e.ravel()[neighbours]
-    drain = np.take_along_axis(neighbours, heights.argmin(axis=0)[None], axis=0)[0].ravel()
+    drain = _lowest_neighbour(e.ravel(), neighbours.reshape(5, n_cells))
     sink_label = np.zeros(n_cells, np.int64)
     on_ground = ground.ravel() > 0
     sink_label[on_ground] = ground.ravel()[on_ground]
@@ -74,13 +77,40 @@ def watershed_blobs(edges: ArrayLike, *, marker_level: float = 24.0) -> np.ndarr
         pits, _ = ndi.label(own.reshape(rings, sectors), structure=_CROSS)
         pits = _merge(pits, np.stack([pits[:, 0], pits[:, -1]], axis=1))
         sink_label[own] = int(ground.max(initial=0)) + pits.ravel()[own]
-    for _ in range(64):  # pointer jumping: log2 of the longest drop path
-        nxt = drain[drain]
-        if np.array_equal(nxt, drain):
-            break
-        drain = nxt
-    labels = sink_label[drain].reshape(rings, sectors)
+    labels = sink_label[_sinks(drain)].reshape(rings, sectors)
     return _renumber(labels)
+
+
+@numba.njit(cache=True, nogil=True)
+def _lowest_neighbour(heights: np.ndarray, neighbours: np.ndarray) -> np.ndarray:
+    """Per cell, the candidate of ``neighbours`` (5, cells; the cell itself first) with the
+    lowest height, the first of equals (numpy's ``argmin`` over the candidates)."""
+    n = heights.shape[0]
+    out = np.empty(n, np.int64)
+    for i in range(n):
+        best = neighbours[0, i]
+        low = heights[best]
+        for k in range(1, 5):
+            j = neighbours[k, i]
+            if heights[j] < low:
+                low = heights[j]
+                best = j
+        out[i] = best
+    return out
+
+
+@numba.njit(cache=True, nogil=True)
+def _sinks(drain: np.ndarray) -> np.ndarray:
+    """Where each cell's drop ends: ``drain`` followed to its fixed point (every path ends at
+    a cell that drains to itself)."""
+    n = drain.shape[0]
+    out = np.empty(n, np.int64)
+    for i in range(n):
+        j = i
+        while drain[j] != j:
+            j = drain[j]
+        out[i] = j
+    return out
 
 
 @lru_cache(maxsize=16)
@@ -117,9 +147,22 @@ def _merge(labels: np.ndarray, pairs: np.ndarray) -> np.ndarray:
 
 def _renumber(labels: np.ndarray) -> np.ndarray:
     """Labels 1..n in raster order of each label's first cell."""
-    _, first, inverse = np.unique(labels.ravel(), return_index=True, return_inverse=True)
-    order = np.argsort(np.argsort(first))
-    return (order[inverse] + 1).reshape(labels.shape).astype(np.int32)
+    flat = np.ascontiguousarray(labels.ravel()).astype(np.int64)
+    return _first_seen_order(flat, int(flat.max(initial=0))).reshape(labels.shape)
+
+
+@numba.njit(cache=True, nogil=True)
+def _first_seen_order(flat: np.ndarray, top: int) -> np.ndarray:
+    new = np.zeros(top + 1, np.int32)
+    out = np.empty(flat.shape[0], np.int32)
+    count = 0
+    for i in range(flat.shape[0]):
+        v = flat[i]
+        if new[v] == 0:
+            count += 1
+            new[v] = count
+        out[i] = new[v]
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -171,23 +214,6 @@ class Blobs:
         return int(np.bincount(self.labels[0]).argmax()) - 1
 
 
-def _sector_boxes(labels: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Narrowest wrapping sector interval (start, width) of each label."""
-    sectors = labels.shape[1]
-    best_start = np.zeros(n, np.int64)
-    best_width = np.full(n, sectors + 1, np.int64)
-    for shift in (0, sectors // 2):
-        rolled = np.roll(labels, -shift, axis=1) if shift else labels
-        for k, box in enumerate(ndi.find_objects(rolled, max_label=n)):
-            if box is None:
-                continue
-            width = box[1].stop - box[1].start
-            if width < best_width[k]:
-                best_width[k] = width
-                best_start[k] = (box[1].start + shift) % sectors
-    return best_start, np.minimum(best_width, sectors)
-
-
 def blob_statistics(
     labels: ArrayLike,
     image: ArrayLike,
@@ -226,30 +252,27 @@ def blob_statistics(
         raise ValueError(f"opponent: expected shape {(3,) + lp.cortical_shape}, got {opp.shape}")
     if not 0.0 < max_area_fraction <= 1.0:
         raise ValueError(f"max_area_fraction={max_area_fraction!r}: expected a value in (0, 1]")
-    flat = lab.ravel()
+    flat = np.ascontiguousarray(lab.ravel()).astype(np.int64)
     if flat.min() < 1:
         raise ValueError("labels: expected every cell labelled 1..n")
     n = int(flat.max())
     m = flat.size
-    # one bincount for every per-blob sum: 10 weight planes, plane k's labels offset by k (n + 1)
-    weights = np.empty((10, m))
-    weights[0] = 1.0
-    weights[1:4] = _geometry(lp)
-    weights[4:7] = img.reshape(m, 3).T
-    weights[7:10] = opp.reshape(3, m)
-    codes = (flat[None, :] + (n + 1) * np.arange(10)[:, None]).ravel()
-    sums = np.bincount(codes, weights=weights.ravel(), minlength=10 * (n + 1)).reshape(10, n + 1)[:, 1:]
+    geometry = _geometry(lp)
+    sums, rings, boxes = _blob_sums(
+        flat,
+        n,
+        lp.sectors,
+        geometry,
+        np.ascontiguousarray(img.reshape(m, 3)),
+        np.ascontiguousarray(opp.reshape(3, m)),
+    )
     count, area = sums[0], sums[1]
     cx, cy = sums[2] / area, sums[3] / area
     rgb = (sums[4:7] / count).T
     opp_mean = (sums[7:10] / count).T
     anchor = _anchors(flat, np.stack([cx, cy], axis=1), lp)
-    ring_lo = np.full(n, lp.rings, np.int64)
-    ring_hi = np.zeros(n, np.int64)
-    for k, box in enumerate(ndi.find_objects(lab, max_label=n)):
-        if box is not None:
-            ring_lo[k], ring_hi[k] = box[0].start, box[0].stop - 1
-    start, width = _sector_boxes(lab, n)
+    ring_lo, ring_hi = rings[0], rings[1]
+    start, width = _narrowest_sectors(boxes, lp.sectors)
     valid = (count >= min_cells) & (area <= max_area_fraction * np.pi * lp.r_max**2)
     return Blobs(
         labels=lab,
@@ -265,6 +288,55 @@ def blob_statistics(
         sector_width=width,
         valid=valid,
     )
+
+
+@numba.njit(cache=True, nogil=True)
+def _blob_sums(
+    flat: np.ndarray, n: int, sectors: int, geometry: np.ndarray, rgb: np.ndarray, opp: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One pass over the cells (raster order, so every sum adds in the order a weighted
+    ``bincount`` does): per label the 10 sums (cells; area, area x, area y; R, G, B; the three
+    opponent channels), its first and last ring, and its first and last sector read from
+    sector 0 and from sector ``sectors // 2`` (the two seams of :func:`_narrowest_sectors`)."""
+    m = flat.shape[0]
+    sums = np.zeros((10, n))
+    rings = np.empty((2, n), np.int64)
+    rings[0, :] = m
+    rings[1, :] = -1
+    boxes = np.empty((4, n), np.int64)
+    boxes[0, :] = sectors
+    boxes[1, :] = -1
+    boxes[2, :] = sectors
+    boxes[3, :] = -1
+    half = sectors // 2
+    for i in range(m):
+        k = flat[i] - 1
+        sums[0, k] += 1.0
+        sums[1, k] += geometry[0, i]
+        sums[2, k] += geometry[1, i]
+        sums[3, k] += geometry[2, i]
+        for c in range(3):
+            sums[4 + c, k] += rgb[i, c]
+            sums[7 + c, k] += opp[c, i]
+        ring, sector = i // sectors, i % sectors
+        rings[0, k] = min(rings[0, k], ring)
+        rings[1, k] = max(rings[1, k], ring)
+        boxes[0, k] = min(boxes[0, k], sector)
+        boxes[1, k] = max(boxes[1, k], sector)
+        shifted = (sector - half) % sectors
+        boxes[2, k] = min(boxes[2, k], shifted)
+        boxes[3, k] = max(boxes[3, k], shifted)
+    return sums, rings, boxes
+
+
+def _narrowest_sectors(boxes: np.ndarray, sectors: int) -> tuple[np.ndarray, np.ndarray]:
+    """The narrower of a label's two sector intervals (read from sector 0, then from the
+    middle: the first on a tie), as (start, width)."""
+    half = sectors // 2
+    plain, shifted = boxes[1] - boxes[0] + 1, boxes[3] - boxes[2] + 1
+    use = shifted < plain
+    start = np.where(use, (boxes[2] + half) % sectors, boxes[0])
+    return start.astype(np.int64), np.minimum(np.where(use, shifted, plain), sectors).astype(np.int64)
 
 
 def _anchors(flat: np.ndarray, centroid: np.ndarray, lp: LogPolarMap) -> np.ndarray:
