@@ -79,10 +79,26 @@ SESSIONS = [
         "target": "toy-car",
         "searches": [
             [
-                dict(saccade=1, fixated="block-red", blob_of="block-red", central=True, parts=0, probability=0.5,
-                     detected=False, saliency=0.8),
-                dict(saccade=2, fixated="toy-car", blob_of="toy-car", central=True, parts=3, probability=0.99,
-                     detected=True, saliency=0.7),
+                dict(
+                    saccade=1,
+                    fixated="block-red",
+                    blob_of="block-red",
+                    central=True,
+                    parts=0,
+                    probability=0.5,
+                    detected=False,
+                    saliency=0.8,
+                ),
+                dict(
+                    saccade=2,
+                    fixated="toy-car",
+                    blob_of="toy-car",
+                    central=True,
+                    parts=3,
+                    probability=0.99,
+                    detected=True,
+                    saliency=0.7,
+                ),
             ]
         ],
     },
@@ -98,3 +114,13 @@ def test_the_traces_table_has_one_row_per_fixation_and_the_schema(tmp_path):
     assert path == tmp_path / TRACE_FILE and sorted(p.name for p in tmp_path.iterdir()) == [TRACE_FILE]
     back = pq.read_table(path)
     assert back.schema.equals(TRACE_SCHEMA) and back.equals(table)
+
+
+def test_the_task_writes_the_traces_into_a_run_folder(tmp_path):
+    from types import SimpleNamespace
+
+    from gazesim.agents.visual_search.task import VisualSearchTask
+
+    record = SimpleNamespace(task={"sessions": SESSIONS})
+    (path,) = VisualSearchTask.write_run_files(None, tmp_path, record)  # type: ignore[arg-type]
+    assert path.name == TRACE_FILE and pq.read_table(path).num_rows == 2

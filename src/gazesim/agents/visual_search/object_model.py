@@ -3,10 +3,13 @@
 
 An object is a collection of proto-objects (blobs) around a central one. While the robot holds
 the object and fixates it, each training frame is one observation: the fixated central blob
-B_c, the valid blobs adjacent to it (the local measurements M_i, eq. 16: "B_i given B_c and B_i
-adjacent to B_c") and the valid blobs not adjacent to it (the background, for P(M | ~O)). Natale et al. (2007)
-assumes B_c "constant across fixations of the same object"; the model's B_c is the colour
-prototype most often central, and the frames that fixated another part are left out.
+B_c, the parts (the valid blobs of the held object adjacent to it, the local measurements M_i
+of eq. 16: "B_i given B_c and B_i adjacent to B_c"; a blob of B_c's own hue is B_c in another
+shade, not a part) and the background (the valid blobs that are not the held object, by depth
+when the caller knows it; without, Natale et al.'s (2007) "the blobs not adjacent to the central
+blob"). The held object's blobs that do not touch B_c are neither. Natale et al. (2007) assume
+B_c "constant across fixations of the same object"; the model's B_c is the colour prototype
+most often central, and the frames that fixated another part are left out.
 
 Blobs are identified across frames by colour: each blob is assigned to the nearest *colour
 prototype* within ``colour_tolerance`` (a new prototype otherwise). The colours are the blobs'
@@ -14,10 +17,10 @@ mean RGB, compared up to shading (a face lit less brightly has the same chromati
 the feature (:func:`colour_feature`) is the balanced opponent pair (R - G, Y - B) divided by
 the brightness, and a weak log-brightness term, so a pale khaki is not the grey floor and a
 dark wheel is not a shadow-free grey. Natale et al. (2007) do not say how blobs are matched across frames.
-For each prototype j the model counts the frames in which a blob of it
-appeared adjacent to the central blob and the frames in which one appeared not adjacent; with
-n training frames, Lidstone's law of succession for this two-valued event (eq. 17, v = 2,
-lambda = 1 / n after Kohavi et al.) gives
+For each prototype j the model counts the frames in which a blob of it was a part (beside
+B_c) and the frames in which one was beside a background blob of another hue (the same pair,
+measured off the object); with n training frames, Lidstone's law of succession for this
+two-valued event (eq. 17, v = 2, lambda = 1 / n after Kohavi et al.) gives
 
     P(M_j | O)  = (count_adjacent_j + lambda) / (n + 2 lambda),
     P(M_j | ~O) = (count_apart_j + lambda) / (n + 2 lambda).
@@ -26,7 +29,8 @@ At a fixation, with the measurements independent (Natale et al. 2007) and P(O) =
 
     P(O | M_1..M_k) = prod P(M_i | O) / (prod P(M_i | O) + prod P(M_i | ~O)),
 
-over the distinct prototypes seen adjacent to the fixated blob; the object is detected when
+over the distinct prototypes seen adjacent to the fixated blob (colours never seen in training
+and B_c's own hue left out); the object is detected when
 this exceeds ``threshold`` and the fixated blob itself matches the model's central colour (the
 model is of pairs with *that* B_c: Natale et al. (2007) assume "B_c constant across fixations"). Figure-ground
 segmentation (eq. 18): an adjacent blob belongs to the object when P(B_i | B_c, adjacent),
@@ -36,6 +40,7 @@ approximated by P(M_j | O), exceeds 0.5.
 from __future__ import annotations
 
 from dataclasses import dataclass
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -179,7 +184,9 @@ class ObjectModel:
         """The mean colour (RGB) of B_c over its frames (Natale et al. 2007: "the color of the central blob
         B_c will be stored to be used during visual search to bias the salience map")."""
         c = self.central_prototype
-        return np.mean([col for f, col in zip(self._frames, self._central_colours, strict=True) if f.centre == c], axis=0)
+        return np.mean(
+            [col for f, col in zip(self._frames, self._central_colours, strict=True) if f.centre == c], axis=0
+        )
 
     def _consistent(self) -> list[_Frame]:
         if not self._frames:

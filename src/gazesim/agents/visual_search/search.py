@@ -112,9 +112,7 @@ CORRECTIVE_REACH = 0.15
 saccade when the eye has landed on the table beside it."""
 
 
-def _corrective(
-    model: ObjectModel, blobs, centre: int, hand_colour: np.ndarray | None, size: int
-) -> np.ndarray:
+def _corrective(model: ObjectModel, blobs, centre: int, hand_colour: np.ndarray | None, size: int) -> np.ndarray:
     """(n,) bool: the targets of a corrective saccade, the blobs of B_c's colour next to the
     fixated blob when that is of another colour: any, when the fixated blob is a proto-object
     (the eye landed on the toy's other part), those within :data:`CORRECTIVE_REACH` of the

@@ -38,7 +38,10 @@ class SessionConfig:
     weight_tolerance: float = 0.15
     fine_approach: bool = True
     look_above: float = 0.0
-    pipeline: PipelineConfig = PipelineConfig()
+    pipeline: PipelineConfig = PipelineConfig(compensation=0.5)
+    """The image pipeline: the magnification compensation at half strength (Natale et al.
+    2007 give none; at full strength the edges of a fixated toy fall under the watershed's
+    marker level in the fovea and the toy merges with the table into one too-large blob)."""
 
 
 @dataclass(frozen=True)

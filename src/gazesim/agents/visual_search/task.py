@@ -179,6 +179,14 @@ class VisualSearchTask(Task):
     def summarise(self, record: Any, reports: Mapping[str, Any]) -> dict[str, Any]:
         return summarise(record)
 
+    def write_run_files(self, folder: Any, record: Any) -> list[Any]:
+        """Write the task's own run files into ``folder``: the per-fixation traces of every
+        search, ``search_traces.parquet`` (:mod:`gazesim.agents.visual_search.traces`, through
+        :func:`gazesim.storage.atomic_write_with`). Returns the paths written."""
+        from gazesim.agents.visual_search.traces import write_traces
+
+        return [write_traces(folder, record.task.get("sessions", ()))]
+
     def headline(self, summary: Mapping[str, Any]) -> str:
         rows = summary["outcome"]["table1"]
         return (
