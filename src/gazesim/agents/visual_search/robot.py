@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -51,9 +52,7 @@ class View:
         """Distance to the nearest surface within ``radius`` (normalised) of the image centre:
         what the eyes' vergence would settle on."""
         w, h = self.size
-        yy, xx = np.mgrid[0:h, 0:w]
-        xy = to_normalised(np.stack([xx, yy], axis=-1), w, h)
-        near = np.hypot(xy[..., 0], xy[..., 1]) <= max(radius, 1.5 / min(w, h))
+        near = _fovea_mask(w, h, float(radius))
         return float(self.depth[near].min())  # along the optical axis: near the centre, the distance
 
     def point_at(self, xy: np.ndarray) -> np.ndarray:
@@ -63,6 +62,16 @@ class View:
         v = int(np.clip(round((1 - xy[1]) * h / 2 - 0.5), 0, h - 1))
         ray = self.pose.ray(xy)
         return self.pose.position + ray * (self.depth[v, u] / float(ray @ self.pose.forward))
+
+
+@lru_cache(maxsize=8)
+def _fovea_mask(w: int, h: int, radius: float) -> np.ndarray:
+    """(h, w) bool: the pixels within ``radius`` (normalised, at least 1.5 pixels) of the centre."""
+    yy, xx = np.mgrid[0:h, 0:w]
+    xy = to_normalised(np.stack([xx, yy], axis=-1), w, h)
+    near = np.hypot(xy[..., 0], xy[..., 1]) <= max(radius, 1.5 / min(w, h))
+    near.flags.writeable = False
+    return near
 
 
 class Babybot:
