@@ -124,3 +124,22 @@ def test_the_task_writes_the_traces_into_a_run_folder(tmp_path):
     record = SimpleNamespace(task={"sessions": SESSIONS})
     (path,) = VisualSearchTask.write_run_files(None, tmp_path, record)  # type: ignore[arg-type]
     assert path.name == TRACE_FILE and pq.read_table(path).num_rows == 2
+
+
+def test_a_fixated_place_stays_inhibited_while_the_blob_there_shows_its_colour():
+    """The IOR (Natale et al. 2007): a toy's red body recorded at a place stays inhibited when, from
+    the next viewpoint, the blob nearest that place is the toy's cyan cabin; a blob of another
+    colour there, or the same red elsewhere, is not inhibited."""
+    from gazesim.agents.visual_search.search import IOR_PLACE, _inhibited
+    from gazesim.attention.image import BlobIOR
+
+    ior = BlobIOR(5, colour_tolerance=80.0, position_tolerance=IOR_PLACE)
+    ior.record(np.array(RED, float), np.array([0.10, 0.00, 0.60]))
+    colours = np.array([CYAN, RED, GREEN, RED], float)
+    places = np.array([[0.10, 0.005, 0.60], [0.12, 0.02, 0.60], [0.11, -0.01, 0.60], [0.40, 0.00, 0.60]])
+    for _ in range(3):  # seen again and again: the record is never released by the cabin beside it
+        assert _inhibited(ior, colours, places).tolist() == [False, True, False, False]
+    assert len(ior.list.positions) == 1
+    for k in range(5):  # five newer fixations push it out (first in, first out)
+        ior.record(np.array(GREEN, float), np.array([-0.3 + 0.1 * k, 0.2, 0.60]))
+    assert not _inhibited(ior, colours, places)[1]

@@ -94,11 +94,17 @@ def _match_here(model: ObjectModel, blobs, hand_colour: np.ndarray | None = None
 
 def _inhibited(ior: BlobIOR, colours: np.ndarray, places: np.ndarray) -> np.ndarray:
     """(n,) bool: the blobs at a place of the IOR list that show the colour stored for it
-    (Natale et al. 2007, "IOR"). :meth:`BlobIOR.inhibited` releases the records whose place now
-    shows another colour and gives each record one blob; every blob at a listed place with its
-    colour is inhibited here, so that a block seen as two faces is not visited face by face."""
-    out = ior.inhibited(colours, places)
+    (Natale et al. 2007, "IOR": "inhibition occurs only if the blob presents the same color that
+    is stored in the list; in case the object moves or its color changes the location becomes
+    available for fixation"). Every blob within :data:`IOR_PLACE` of a listed place with its
+    colour (within :data:`IOR_COLOUR`) is inhibited, so that a block seen as two faces is not
+    visited face by face; a record stays in the first-in first-out list until five newer
+    fixations push it out. The list is not pruned when the nearest blob to a place shows another
+    colour (:meth:`BlobIOR.inhibited` does that): from another viewpoint the nearest blob to a
+    toy's body is often its cabin or a wheel, and releasing the body then let the eye circle a
+    many-coloured toy for the whole search."""
     where, colour = ior.list.positions, ior.list.colours
+    out = np.zeros(len(colours), bool)
     if len(where):
         with np.errstate(invalid="ignore"):
             near = np.linalg.norm(places[:, None, :] - where[None, :, :], axis=2) <= IOR_PLACE
