@@ -280,6 +280,7 @@ def _write_run(env: GazeSimEnv, scenario: Scenario, folder: Path, on_tick, recor
     summary = summarise(episode, reports)
     (folder / "summary.json").write_text(json.dumps(summary, indent=2, sort_keys=True), encoding="utf-8")
     (folder / "scenario.yaml").write_text(to_yaml(scenario), encoding="utf-8")
+    env.task.write_run_files(folder, episode)  # the task's own files (e.g. visual search's traces)
     if record:
         write_recording(episode, folder / "recording.rrd")
     return summary

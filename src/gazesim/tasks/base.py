@@ -19,6 +19,7 @@ beside the loop — training before it runs, scripted policies — has its own s
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any, ClassVar
 
 import numpy as np
@@ -178,6 +179,12 @@ class Task:
     def headline(self, summary: Mapping[str, Any]) -> str:
         """One line for the runner's table."""
         return "done"
+
+    def write_run_files(self, folder: Path, record: EpisodeRecord) -> list[Path]:
+        """Write the task's own files into the run's folder (still under its temporary name;
+        the manifest lists them) and return their paths; default: none. Write each through
+        :func:`gazesim.storage.atomic_write_with`."""
+        return []
 
     def scripted_policies(self, env: Any) -> dict[str, Any]:
         """One scripted policy per agent (:class:`gazesim.tasks.protocols.Policy`) for

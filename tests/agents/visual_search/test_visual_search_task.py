@@ -44,5 +44,9 @@ def test_a_short_life_writes_the_table1_analogue(tmp_path):
         .isin(["toy-car", "toy-airplane", "block-red", "block-blue", "block-green", "block-yellow", "none"])
         .all()
     )
+    traces = pd.read_parquet(result.path / "search_traces.parquet")  # the per-fixation traces
+    assert len(traces) >= 1 and set(traces["target"]) <= {"toy-car", "toy-airplane"}
+    manifest = json.loads((result.path / "manifest.json").read_text())
+    assert "search_traces.parquet" in json.dumps(manifest)  # listed, so a report can verify it
     _, md = write_report([result.path], tmp_path / "report.html")
     assert "Table 1 analogue" in md.read_text()
