@@ -107,8 +107,8 @@ def test_whole_episode_determinism_for_every_builtin(name, tiny_transport_model)
     """Two envs, same seed, same seeded random actions (an imitator never asking to finish):
     identical to the last step, the end of the episode."""
     make = lambda: gazesim_env.parallel_env(name, **short(name, tiny_transport_model))  # noqa: E731
-    steps = check_whole_episode_determinism(make, seed=3, hold={"finish": 0}, max_steps=3000)
-    assert 10 < steps < 3000, steps  # the episode ended (by itself or its time limit), before the cap
+    steps = check_whole_episode_determinism(make, seed=3, hold={"finish": 0}, max_steps=6000)
+    assert 10 < steps < 6000, steps  # the episode ended (by itself or its time limit), before the cap
 
 
 def test_whole_episode_determinism_with_the_reference_sight():

@@ -52,7 +52,11 @@ def test_context_pca_and_figures() -> None:
 def test_success_table_markdown() -> None:
     ev = {
         "table": {
-            "I": {"trained": {"success": 9, "trials": 9, "rate": 1.0}, "paper": {"trained": "> 95%"}},
+            "I": {
+                "trained": {"success": 9, "trials": 9, "rate": 1.0},
+                "intermediate": {"success": 19, "trials": 20, "rate": 0.95},
+                "paper": {"intermediate": "> 95%"},
+            },
             "IV": {
                 "trained": {"success": 5, "trials": 6, "rate": 5 / 6},
                 "untrained": {"success": 3, "trials": 3, "rate": 1.0},
@@ -62,6 +66,6 @@ def test_success_table_markdown() -> None:
         "learning_error": {"ours": {"basic": 0.0008}, "paper": {"basic": 0.003631}},
     }
     text = success_table_markdown(ev)
-    assert "| I | 9 of 9 (100%) | — | trained: > 95% |" in text
-    assert "| IV | 5 of 6 (83%) | 3 of 3 (100%) | untrained: 3 of 3 |" in text
+    assert "| I | 9 of 9 (100%) | — | 19 of 20 (95%) | intermediate: > 95% |" in text
+    assert "| IV | 5 of 6 (83%) | 3 of 3 (100%) | — | untrained: 3 of 3 |" in text
     assert "| basic | 0.000800 | 0.003631 |" in text
