@@ -92,22 +92,20 @@ class StableReadings:
 
     def __init__(self, objects: list[int]) -> None:
         self.objects = objects
+        self._rows = np.asarray(objects, dtype=np.intp)
         self.readings: dict[int, tuple[np.ndarray, float]] = {}
         self._previous: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def update(self, colours: np.ndarray, sizes: np.ndarray, visible: np.ndarray) -> None:
         """Take one tick's readings (rows of all stimuli; only ``objects`` are kept)."""
+        colours, sizes, visible = np.array(colours), np.array(sizes), np.array(visible, dtype=bool)
         before = self._previous
         if before is not None:
-            for i in self.objects:
-                if (
-                    visible[i]
-                    and before[2][i]
-                    and before[1][i] == sizes[i]
-                    and np.array_equal(before[0][i], colours[i])
-                ):
-                    self.readings[i] = (np.array(colours[i]), float(sizes[i]))
-        self._previous = (np.array(colours), np.array(sizes), np.array(visible))
+            same = visible & before[2] & (before[1] == sizes) & (before[0] == colours).all(axis=1)
+            for i in np.flatnonzero(same[self._rows]):
+                row = int(self._rows[i])
+                self.readings[row] = (colours[row], float(sizes[row]))
+        self._previous = (colours, sizes, visible)
 
     def sizes(self, now: np.ndarray) -> np.ndarray:
         """Every row's size: its stable reading where it has one, else ``now``'s."""
