@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from gazesim.agents.interaction.imitator import ImitatorPolicy
-from gazesim.agents.interaction.watching import StableReadings
+from gazesim.agents.interaction.watching import Watcher
 from gazesim.scenarios.schema import Stage
 from gazesim.spaces import StimulusKind, build_spaces
 
@@ -22,7 +22,7 @@ def policy() -> ImitatorPolicy:
         table_half=(0.35, 0.6), attend_timeout_s=0.5,
     )  # fmt: skip
     p.reset()
-    p.stable = StableReadings([0, 1, 2])
+    p.watcher = Watcher(IDS, np.full(len(IDS), int(StimulusKind.OBJECT)), "demonstrator", vigilance=0.9)
     return p
 
 

@@ -21,26 +21,25 @@ def _outcome(condition: str, seed: int) -> dict:
         return json.loads((result.path / "summary.json").read_text())["outcome"]
 
 
+SEEDS = [100, 104]  # validation seeds: two drawn orders, neither the size prior's
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [100, 104])  # validation seeds (two drawn orders, neither the size prior's)
-def test_the_gaze_condition_recovers_a_drawn_program_from_what_it_sees(seed):
-    outcome = _outcome("gaze", seed)
-    demonstrated = [list(a) for a in outcome["demonstration"]["actions"]]
+@pytest.mark.parametrize("seed", SEEDS)
+def test_gaze_recovers_a_drawn_program_from_what_it_sees_and_no_gaze_does_not(seed):
+    gaze, no_gaze = _outcome("gaze", seed), _outcome("no-gaze", seed)
+    demonstrated = [list(a) for a in gaze["demonstration"]["actions"]]
     assert demonstrated != [["cup1", "cup2"], ["cup2", "cup3"], ["cup3", "cup4"], ["cup4", "cup5"]]
-    imitation = outcome["imitation"]
-    assert imitation["recovered_sequence"] == demonstrated
-    assert imitation["nested_in_order"]
+    assert gaze["imitation"]["recovered_sequence"] == demonstrated
+    assert gaze["imitation"]["nested_in_order"]
+    # the contrast: the same demonstration watched without the gaze signal
+    assert no_gaze["imitation"]["recovered_sequence"] != demonstrated
+    assert no_gaze["imitation"]["recovered_agreement"] < gaze["imitation"]["recovered_agreement"]
 
 
 @pytest.mark.slow
-def test_the_no_gaze_condition_does_not_recover_it():
-    outcome = _outcome("no-gaze", 100)
-    demonstrated = [list(a) for a in outcome["demonstration"]["actions"]]
-    assert outcome["imitation"]["recovered_sequence"] != demonstrated
-
-
-@pytest.mark.slow
-def test_the_size_prior_baseline_under_acuity_nests_by_stable_sizes():
-    imitation = _outcome("size-prior", 100)["imitation"]
+@pytest.mark.parametrize("seed", SEEDS)
+def test_the_size_prior_baseline_under_acuity_nests_by_stable_sizes(seed):
+    imitation = _outcome("size-prior", seed)["imitation"]
     assert imitation["nested_in_order"]
     assert len(imitation["recovered_sequence"]) == 4

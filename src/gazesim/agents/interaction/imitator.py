@@ -112,7 +112,6 @@ class ImitatorPolicy:
         self.unattended: list[Goal] = []
         self.guessed: list[tuple[str, str]] = []
         self.scanned: set[int] = set()
-        self.stable: StableReadings | None = None  # each object's last stable reading
         self.unparsed: set[int] = set()  # objects it looked for while parsing and never read stably
         self.parse_since: float | None = None
         self._last_watched: tuple[float, dict[str, Any]] | None = None
@@ -123,17 +122,15 @@ class ImitatorPolicy:
         self.t = float(info["t"])
         if self.watcher is None:
             self.watcher = Watcher(self.spaces.stimuli, obs["kinds"], self.demonstrator, vigilance=self.vigilance)
-            self.stable = StableReadings(self.watcher.objects)
-        assert self.stable is not None
-        self.stable.update(obs["colours"], obs["sizes"], obs["visible"])
         part = int(obs["part"])
         if part != Part.IMITATION:
-            self.watcher.observe(self.t, self.period, obs)
+            self.watcher.observe(self.t, self.period, obs)  # which takes the tick's stable readings too
             self._last_watched = (self.t, obs)
             return action(self.spaces, table_half=self.table_half)
         if self._last_watched is not None:
             self.watcher.flush(*self._last_watched)
             self._last_watched = None
+        self.watcher.stable.update(obs["colours"], obs["sizes"], obs["visible"])
         if not self.reproduce:  # it recovers from its own seat, and leaves the acting to the first imitator
             if self.imitation_t is None:
                 self.imitation_t = self.t
@@ -223,6 +220,12 @@ class ImitatorPolicy:
             for i in range(len(self.spaces.stimuli))
             if int(obs["kinds"][i]) == StimulusKind.OBJECT and (obs["visible"][i] or i in self.scanned)
         ]
+
+    @property
+    def stable(self) -> StableReadings | None:
+        """Each object's last stable reading, as its watcher keeps them (None before the
+        first tick)."""
+        return None if self.watcher is None else self.watcher.stable
 
     def _sizes(self, obs: dict[str, Any]) -> np.ndarray:
         """Every row's size as the imitator knows it: its last stable reading, else now's (under

@@ -386,7 +386,7 @@ class InteractionTask(Task):
                 )
                 if ray is None:
                     return None
-                candidates = stimuli.visible.astype(bool).copy()
+                candidates = stimuli.visible.astype(bool)  # a copy
                 candidates[head] = False  # the partner does not look at its own head
                 i = pointed_at(ray[0], ray[1], stimuli.positions, candidates, math.radians(state.gaze_match_deg))
                 return None if i is None else np.array(stimuli.positions[i], dtype=float)

@@ -107,6 +107,12 @@ class StableReadings:
                 self.readings[row] = (colours[row], float(sizes[row]))
         self._previous = (colours, sizes, visible)
 
+    def unchanged(self, row: int, colour: np.ndarray, size: float) -> bool:
+        """Whether ``row``'s reading is the one it had on the tick before (True before the
+        first tick)."""
+        before = self._previous
+        return before is None or (float(before[1][row]) == size and np.array_equal(before[0][row], colour))
+
     def sizes(self, now: np.ndarray) -> np.ndarray:
         """Every row's size: its stable reading where it has one, else ``now``'s."""
         out = np.array(now, dtype=float)
@@ -238,13 +244,12 @@ class Watcher:
         self.detector = HandEventDetector(hands, objects)
         self.percepts = PerceptMemory(len(stimuli))
         self.objects = objects
-        self.stable = StableReadings(objects)  # the sizes a segment's structure and target are judged by
+        self.stable = StableReadings(objects)  # what is learned, and the sizes segments are judged by
         self.memory = FuzzyART(4, vigilance=vigilance)
         self.segments: list[Segment] = []
         self.dwell: dict[str, float] = {}
         self.ever_fixated: set[str] = set()
         self._settled: tuple[str, bytes, float] | None = None  # an input _learn need not present again
-        self._previous: tuple[np.ndarray, np.ndarray] | None = None  # the last tick's colours and sizes
         self._at_rest: list[np.ndarray] = []  # perceived positions on each tick the carried objects rested
 
     def observe(self, t: float, dt: float, obs: dict) -> None:
@@ -256,9 +261,11 @@ class Watcher:
             if int(obs["kinds"][fixation]) == StimulusKind.OBJECT:
                 self.ever_fixated.add(fixated)
                 colour, size = obs["colours"][fixation], float(obs["sizes"][fixation])
-                if self._stable(fixation, colour, size):
+                # only a stable reading is learned: under acuity a foveal one is (it is kept while
+                # the object stays in view) and a peripheral one, drawn afresh each tick, is not;
+                # under the ideal sight every reading is, so the memory learns as without the test
+                if self.stable.unchanged(fixation, colour, size):
                     self._learn(colour, size)
-        self._previous = (np.array(obs["colours"]), np.array(obs["sizes"]))
         visible = obs["visible"].astype(bool)
         self.stable.update(obs["colours"], obs["sizes"], visible)
         positions, velocities = self.percepts.update(t, obs["positions"], obs["velocities"], visible)
@@ -280,15 +287,6 @@ class Watcher:
             carried, self.detector.carried = self.detector.carried, []
             positions, _ = self.percepts.update(t, obs["positions"], obs["velocities"], obs["visible"].astype(bool))
             self._close_segment(t, {**obs, "positions": positions}, carried)
-
-    def _stable(self, row: int, colour: np.ndarray, size: float) -> bool:
-        """Whether stimulus ``row``'s reading is the one it had on the tick before (the first
-        tick's readings count as stable). The categorical memory learns only stable readings:
-        under acuity a foveal reading is (it is kept while the stimulus stays in view) and a
-        peripheral one, with fresh noise each tick, is not; under the ideal sight every reading
-        is, so the memory learns as it would without this test."""
-        before = self._previous
-        return before is None or (float(before[1][row]) == size and np.array_equal(before[0][row], colour))
 
     def _learn(self, colour: np.ndarray, size: float) -> None:
         """Present a fixated object to the categorical memory.
