@@ -34,7 +34,7 @@ import numpy as np
 
 from gazesim.agents.interaction.demonstrator import PlanExecutor, action, nearer_hand, plan_step
 from gazesim.agents.interaction.program import subassembly_orders
-from gazesim.agents.interaction.watching import LINK_SHARE, Segment, StableReadings, Watcher, object_features
+from gazesim.agents.interaction.watching import LINK_SHARE, Segment, StableReadings, Watcher
 from gazesim.scenarios.schema import Stage, TaskStep
 from gazesim.spaces import AgentSpaces, Command, MotorSchema, Part, StimulusKind
 
@@ -200,8 +200,7 @@ class ImitatorPolicy:
         """The categorical memory's input for object ``i``: its last stable reading, else its
         reading now."""
         assert self.stable is not None
-        colour, size = self.stable.readings.get(i, (obs["colours"][i], float(obs["sizes"][i])))
-        return object_features(np.asarray(colour, float), size)
+        return self.stable.features(i, obs["colours"], obs["sizes"])
 
     def _recover(self) -> list[Segment]:
         """What it watched, as the segments whose links hold (none for a baseline)."""

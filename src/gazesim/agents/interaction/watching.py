@@ -113,6 +113,12 @@ class StableReadings:
         before = self._previous
         return before is None or (float(before[1][row]) == size and np.array_equal(before[0][row], colour))
 
+    def features(self, row: int, colours: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+        """Object ``row``'s input to the categorical memory (:func:`object_features`): its last
+        stable reading, else its reading in ``colours`` and ``sizes``."""
+        colour, size = self.readings.get(row, (colours[row], float(sizes[row])))
+        return object_features(np.asarray(colour, float), float(size))
+
     def sizes(self, now: np.ndarray) -> np.ndarray:
         """Every row's size: its stable reading where it has one, else ``now``'s."""
         out = np.array(now, dtype=float)
@@ -305,9 +311,7 @@ class Watcher:
         self._settled = key if after.shape == before.shape and np.array_equal(after, before) else None
 
     def _feature(self, obs: dict, i: int) -> np.ndarray:
-        """Object ``i``'s input to the categorical memory: its last stable reading, else now's."""
-        colour, size = self.stable.readings.get(i, (obs["colours"][i], float(obs["sizes"][i])))
-        return object_features(np.asarray(colour, float), float(size))
+        return self.stable.features(i, obs["colours"], obs["sizes"])
 
     def _close_segment(self, t: float, obs: dict, indices: list[int], *, settled: np.ndarray | None = None) -> None:
         """Close the carry of ``indices``: a segment of the largest of them into the object it
