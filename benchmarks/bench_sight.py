@@ -1,6 +1,7 @@
 """The analytic sight against pybullet's rays, over whole episodes of the interaction scenarios.
 
-Every built-in interaction scenario x each of its conditions x seeds 0-2 runs through the env
+Every built-in scenario of the interaction task (seriation, describe, push-hit, translation) x each of its conditions x
+seeds 0-2 runs through the env
 with its scripted policies and the analytic sight (the default). At every perception of the
 episode the same instant is also perceived through pybullet's ``rayTestBatch`` (``sight:
 rays``, with its own context memory), and the two percepts are compared per (agent, stimulus,
@@ -25,12 +26,13 @@ from collections import Counter
 
 import numpy as np
 
+from gazesim.agents.interaction.task import InteractionTask
 from gazesim.env import parallel_env
 from gazesim.runner import simulate
-from gazesim.scenarios import load_scenario
+from gazesim.scenarios import builtin_names, load_scenario
+from gazesim.tasks import task_class
 from gazesim.world import World, perception
 
-SCENARIOS = ("cup-seriation", "describe", "push-hit", "translation", "crowded-table")
 COLOUR_TOLERANCE = 0.05
 ORIGINAL = World.perceive_many
 
@@ -48,6 +50,17 @@ class Comparison:
         self.classes: Counter[str] = Counter()
         self.analytic_s = self.rays_s = 0.0
         self.calls = 0
+
+    def add(self, other: Comparison) -> None:
+        """Fold another comparison's counts and times into this one."""
+        self.flags += other.flags
+        self.flags_agree += other.flags_agree
+        self.contexts += other.contexts
+        self.contexts_agree += other.contexts_agree
+        self.classes.update(other.classes)
+        self.analytic_s += other.analytic_s
+        self.rays_s += other.rays_s
+        self.calls += other.calls
 
     def compare(self, world: World, requests: list[tuple[str, bool]]) -> list[dict]:
         start = time.perf_counter()
@@ -94,6 +107,11 @@ def classify(world: World, agent: str, stimulus: str, positions: np.ndarray) -> 
     return "grazing"
 
 
+def interaction_scenarios() -> list[str]:
+    """The built-in scenarios of the interaction task, in their listed order."""
+    return [name for name in builtin_names() if issubclass(task_class(load_scenario(name).task.kind), InteractionTask)]
+
+
 def run_episode(scenario: str, condition: str, seed: int, comparison: Comparison) -> None:
     """One episode with every perception compared (the class's method is swapped for the
     episode, so the reset's first look is compared too)."""
@@ -114,13 +132,17 @@ def run_episode(scenario: str, condition: str, seed: int, comparison: Comparison
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="*", default=[0, 1, 2])
-    parser.add_argument("--scenarios", nargs="*", default=list(SCENARIOS))
+    parser.add_argument("--scenarios", nargs="*", default=None, help="default: every built-in interaction scenario")
     args = parser.parse_args()
     total = Comparison()
-    for name in args.scenarios:
+    for name in args.scenarios or interaction_scenarios():
+        mine = Comparison()
         for condition in load_scenario(name).conditions:
             for seed in args.seeds:
-                run_episode(name, condition, seed, total)
+                run_episode(name, condition, seed, mine)
+        emit(f"sight_visibility_agreement_{name}", mine.flags_agree / mine.flags, "share of (agent, stimulus, tick)")
+        emit(f"sight_context_agreement_{name}", mine.contexts_agree / mine.contexts, "share of (agent, stimulus, tick)")
+        total.add(mine)
     emit("sight_visibility_agreement", total.flags_agree / total.flags, "share of (agent, stimulus, tick)")
     emit("sight_context_agreement", total.contexts_agree / total.contexts, "share of (agent, stimulus, tick)")
     emit("sight_flags_compared", total.flags, "(agent, stimulus, tick)")

@@ -131,9 +131,19 @@ def test_height_ranges_bound_each_kind_of_primitive():
 
 def test_a_ray_passing_above_a_box_skips_it_and_one_dipping_into_it_meets_it():
     scene = (
-        raycast.Placed(np.zeros((1, 3)), np.eye(3)[None], np.zeros((1, 3)), np.array([np.inf])),
+        raycast.place(
+            np.zeros((1, 3)),
+            np.array([[0.0, 0, 0, 1]]),
+            np.array([0]),
+            np.zeros((1, 3)),
+            np.eye(3)[None],
+            np.zeros((1, 3)),
+            np.array([np.inf]),
+            np.zeros((1, 3)),
+            np.array([[0.5, 0.5, 0.1]]),
+        ),  # fmt: skip
         np.array([raycast.BOX]),
-        np.array([[0.5, 0.5, 0.1, 0.0, np.inf]]),
+        np.array([[0.5, 0.5, 0.1, 0.001, np.inf]]),
         np.array([0, 1]),
         np.array([-1]),
     )

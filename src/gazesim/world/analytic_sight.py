@@ -83,10 +83,7 @@ class AnalyticSight:
         c = world.client_id
         humanoids = world.humanoids
         owners = {h.uid: (h.body_filter.slot, frozenset(h.hand_link.values())) for h in humanoids}
-        urdf = frozenset(h.uid for h in humanoids) | frozenset(
-            [world.wheeled_robot.uid] if world.wheeled_robot is not None else []
-        )
-        self.shapes: SceneShapes = scene_shapes(c, owners, urdf)
+        self.shapes: SceneShapes = scene_shapes(c, owners)
         sh = self.shapes
         fixed_uids = {world.floor_uid, world.table_uid} | {h.uid for h in humanoids}
         # the union of stimuli: every object, every hand, every head
@@ -205,12 +202,14 @@ class AnalyticSight:
         extend, add = parts.extend, parts.append
         base, velocity, states = p.getBasePositionAndOrientation, p.getBaseVelocity, p.getLinkStates
         # positional arguments (bodyUniqueId, ..., physicsClientId, in pybullet's own order)
-        # are parsed faster than keywords; computeLinkVelocity=1, computeForwardKinematics=0
+        # are parsed faster than keywords; computeLinkVelocity=1, computeForwardKinematics=1
         for uid in self._free:
             extend(base(uid, c))
             add(velocity(uid, c)[0])
+        # the links' poses computed from the joints now, as pybullet's rays see them (the cached
+        # ones lag them while a robot moves)
         for uid, links in self._links:
-            for st in states(uid, links, 1, 0, c):
+            for st in states(uid, links, 1, 1, c):
                 add(st[0])
                 add(st[1])
                 add(st[6])
@@ -249,7 +248,15 @@ class AnalyticSight:
         state = self._read()
         sh, rows = self.shapes, self._frame_rows
         placed = raycast.place(
-            state[rows, :3], state[rows, 3:7], sh.prim_frame, sh.prim_pos, sh.prim_rot, sh.frame_centre, sh.frame_radius
+            state[rows, :3],
+            state[rows, 3:7],
+            sh.prim_frame,
+            sh.prim_pos,
+            sh.prim_rot,
+            sh.frame_centre,
+            sh.frame_radius,
+            sh.box_centre,
+            sh.box_half,
         )
         starts = np.ascontiguousarray(np.broadcast_to(starts, np.shape(ends)), dtype=float)
         hit, fraction = raycast.first_hits(
@@ -261,6 +268,8 @@ class AnalyticSight:
             placed,
             self._frame_first,
             sh.frame_owner,
+            sh.frame_compound,
+            sh.prim_box,
         )
         met = hit >= 0
         return np.where(met, self._prim_uid[hit], -1), np.where(met, self._prim_link[hit], -1), fraction
@@ -319,6 +328,10 @@ class AnalyticSight:
             sh.prim_rot,
             sh.frame_centre,
             sh.frame_radius,
+            sh.box_centre,
+            sh.box_half,
+            sh.frame_compound,
+            sh.prim_box,
             self._source,
             self._offset,
             plan.positions,

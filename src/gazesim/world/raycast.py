@@ -1,8 +1,8 @@
 """Rays against analytic primitives: every agent's rays of one instant in one compiled pass.
 
 The primitives are the scene's collision shapes (:mod:`gazesim.world.shapes`): oriented
-boxes, spheres, finite cylinders along their local z, and planes (local z = 0, seen from
-above). :func:`place` puts them in the world from their frames' poses; :func:`first_hits`
+boxes, spheres, finite cylinders and regular prisms along their local z, and planes (local
+z = 0, seen from above). :func:`place` puts them in the world from their frames' poses; :func:`first_hits`
 returns, for each ray from its start to its end, the first primitive it meets and where
 along the ray (a fraction in [0, 1], as pybullet's ``rayTestBatch`` reports it). A ray
 starting inside a primitive does not hit it, and a ray skips the frames its looker sees
@@ -10,6 +10,14 @@ through (its own body). Each ray is tested only against the frames whose boundin
 passes, so the cost grows with the rays and the bodies near them, not with every primitive;
 :func:`perceive` first keeps, per (agent, stimulus), the frames the cone of that stimulus's
 rays can meet, so each of its rays tests only those.
+
+A ray meets a primitive where pybullet's ``rayTestBatch`` reports it, because it is cast
+the way Bullet casts it (``btGjkConvexCast``, the caster pybullet's batch rays ask for): a
+conservative advancement along the ray on the exact distance to the shape grown by its
+collision margin (:func:`_advance`), which reports a hit once the ray comes within
+``GJK_RADIUS`` of it while approaching it, and only for a ray that passes the body's
+axis-aligned bounding box (the broadphase) and, in a compound body, the child's own box.
+Planes are met exactly, as Bullet meets them.
 
 Both kernels are compiled by numba on first use and cached on disk.
 """
@@ -21,20 +29,30 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-BOX, SPHERE, CYLINDER, PLANE = 0, 1, 2, 3
-"""Primitive kinds."""
+BOX, SPHERE, CYLINDER, PLANE, PRISM = 0, 1, 2, 3, 4
+"""Primitive kinds (a prism: a regular polygon's prism along z, a convex mesh of a cylinder)."""
 
 _EPS = 1e-12
+GJK_RADIUS = 0.001
+"""Metres: ``btGjkConvexCast`` reports a hit once the point on the ray is this near the shape."""
+GJK_MAX_ITERATIONS = 64
+"""Its advancement steps before it gives up (``MAX_ITERATIONS`` in double precision)."""
 
 
 class Placed(NamedTuple):
     """Primitives in the world at one instant: centres (P, 3), rotations (P, 3, 3; columns
-    are the local axes), and each frame's bounding sphere, centres (F, 3) and radii (F,)."""
+    are the local axes), each frame's bounding sphere, centres (F, 3) and radii (F,), and its
+    pose, positions (F, 3) and rotations (F, 3, 3), and its axis-aligned box in the world,
+    centres (F, 3) and half extents (F, 3; infinite: none)."""
 
     centres: np.ndarray
     rotations: np.ndarray
     frame_centres: np.ndarray
     frame_radii: np.ndarray
+    frame_positions: np.ndarray
+    frame_rotations: np.ndarray
+    box_centres: np.ndarray
+    box_halves: np.ndarray
 
 
 @numba.njit(cache=True, nogil=True)
@@ -59,12 +77,16 @@ def _place(
     prim_pos: np.ndarray,
     prim_rot: np.ndarray,
     frame_centre: np.ndarray,
+    box_centre: np.ndarray,
+    box_half: np.ndarray,
     centres: np.ndarray,
     rotations: np.ndarray,
     frame_centres: np.ndarray,
+    frame_rot: np.ndarray,
+    box_centres: np.ndarray,
+    box_halves: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
     n_frames = frame_pos.shape[0]
-    frame_rot = np.empty((n_frames, 3, 3))
     for f in range(n_frames):
         _quat_matrix(frame_quat[f], frame_rot[f])
         for i in range(3):
@@ -73,6 +95,19 @@ def _place(
                 + frame_rot[f, i, 1] * frame_centre[f, 1]
                 + frame_rot[f, i, 2] * frame_centre[f, 2]
             )
+            box_centres[f, i] = frame_pos[f, i] + (
+                frame_rot[f, i, 0] * box_centre[f, 0]
+                + frame_rot[f, i, 1] * box_centre[f, 1]
+                + frame_rot[f, i, 2] * box_centre[f, 2]
+            )
+            if box_half[f, 0] == np.inf:
+                box_halves[f, i] = np.inf
+            else:  # the frame's box turned with it, boxed again along the world's axes
+                box_halves[f, i] = (
+                    abs(frame_rot[f, i, 0]) * box_half[f, 0]
+                    + abs(frame_rot[f, i, 1]) * box_half[f, 1]
+                    + abs(frame_rot[f, i, 2]) * box_half[f, 2]
+                )
     for k in range(prim_frame.shape[0]):
         f = prim_frame[k]
         for i in range(3):
@@ -97,114 +132,132 @@ def place(
     prim_rot: np.ndarray,
     frame_centre: np.ndarray,
     frame_radius: np.ndarray,
+    box_centre: np.ndarray | None = None,
+    box_half: np.ndarray | None = None,
 ) -> Placed:
     """World poses of every primitive from its frame's pose (position, quaternion x y z w)
-    and its pose in the frame."""
+    and its pose in the frame; ``box_centre`` and ``box_half`` (F, 3) are each frame's
+    bounding box in the frame (default: none)."""
+    n = len(frame_pos)
+    if box_centre is None or box_half is None:
+        box_centre, box_half = np.zeros((n, 3)), np.full((n, 3), np.inf)
     centres = np.empty((len(prim_frame), 3))
     rotations = np.empty((len(prim_frame), 3, 3))
-    frame_centres = np.empty((len(frame_pos), 3))
-    _place(frame_pos, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, centres, rotations, frame_centres)
-    return Placed(centres, rotations, frame_centres, frame_radius)
+    frame_centres, frame_rot = np.empty((n, 3)), np.empty((n, 3, 3))
+    box_centres, box_halves = np.empty((n, 3)), np.empty((n, 3))
+    _place(
+        frame_pos, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, box_centre, box_half,
+        centres, rotations, frame_centres, frame_rot, box_centres, box_halves,
+    )  # fmt: skip
+    return Placed(
+        centres, rotations, frame_centres, frame_radius, np.ascontiguousarray(frame_pos, dtype=float), frame_rot,
+        box_centres, box_halves,
+    )  # fmt: skip
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _sphere(ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, r: float) -> float:  # pragma: no cover
-    c = ox * ox + oy * oy + oz * oz - r * r
-    if c <= 0.0:
-        return np.inf
-    b = ox * dx + oy * dy + oz * dz
-    a = dx * dx + dy * dy + dz * dz
-    disc = b * b - a * c
-    if b >= 0.0 or disc < 0.0:
-        return np.inf
-    return (-b - np.sqrt(disc)) / a
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _cylinder(
-    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, r: float, h: float
-) -> float:  # pragma: no cover
-    """Entry fraction into a cylinder of radius ``r`` and half length ``h`` along z."""
-    best = np.inf
-    c = ox * ox + oy * oy - r * r
-    if c > 0.0:
-        a = dx * dx + dy * dy
-        b = ox * dx + oy * dy
-        disc = b * b - a * c
-        if a > _EPS and b < 0.0 and disc >= 0.0:
-            t = (-b - np.sqrt(disc)) / a
-            z = oz + t * dz
-            if -h <= z <= h:
-                best = t
-    elif -h <= oz <= h:
-        return np.inf  # starts inside
-    if oz > h and dz < 0.0:
-        t = (h - oz) / dz
-        x, y = ox + t * dx, oy + t * dy
-        if x * x + y * y <= r * r and t < best:
-            best = t
-    elif oz < -h and dz > 0.0:
-        t = (-h - oz) / dz
-        x, y = ox + t * dx, oy + t * dy
-        if x * x + y * y <= r * r and t < best:
-            best = t
-    return best
+def _closest(
+    px: float, py: float, pz: float, kind: int, size: np.ndarray
+) -> tuple[float, float, float, float, bool]:  # pragma: no cover
+    """Distance from p (primitive frame) to the primitive as Bullet's distance query sees it:
+    its core (the shape shrunk by its margin ``size[3]``) grown by a sphere of the margin;
+    the unit normal from the shape to p; and whether p lies inside the core (no distance)."""
+    m = size[3]
+    if kind == BOX:
+        cx = min(max(px, m - size[0]), size[0] - m)
+        cy = min(max(py, m - size[1]), size[1] - m)
+        cz = min(max(pz, m - size[2]), size[2] - m)
+        inside = abs(px) < size[0] - m and abs(py) < size[1] - m and abs(pz) < size[2] - m
+    elif kind == SPHERE:  # a point grown by its radius
+        cx, cy, cz = 0.0, 0.0, 0.0
+        inside = False
+    elif kind == CYLINDER:  # along z: radius size[0], half length size[1]
+        rr = np.sqrt(px * px + py * py)
+        core = size[0] - m
+        cx, cy = (px * core / rr, py * core / rr) if rr > core else (px, py)
+        cz = min(max(pz, m - size[1]), size[1] - m)
+        inside = rr < core and abs(pz) < size[1] - m
+    else:  # a prism along z: size[2] sides, a vertex at angle 0, vertex radius and half length less m
+        step = 2.0 * np.pi / size[2]
+        core, half = size[0] - m, size[1] - m
+        # the point in its sector's frame: the sector's edge is the line u = apothem, |v| <= half edge
+        mid = (np.floor(np.arctan2(py, px) / step) + 0.5) * step
+        cm, sm = np.cos(mid), np.sin(mid)
+        u, v = px * cm + py * sm, py * cm - px * sm
+        apothem, edge = core * np.cos(0.5 * step), core * np.sin(0.5 * step)
+        flat = u <= apothem  # over the polygon
+        if flat:
+            cx, cy = px, py
+        else:  # the nearest point of the sector's edge (a regular polygon's only candidate)
+            v = min(max(v, -edge), edge)
+            cx, cy = apothem * cm - v * sm, apothem * sm + v * cm
+        cz = min(max(pz, -half), half)
+        inside = flat and abs(pz) < half
+    dx, dy, dz = px - cx, py - cy, pz - cz
+    d = np.sqrt(dx * dx + dy * dy + dz * dz)
+    if inside or d <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0, True
+    return d - m, dx / d, dy / d, dz / d, False
 
 
 @numba.njit(cache=True, nogil=True)
-def _slab(
-    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: float, hy: float, hz: float
+def _advance(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, kind: int, size: np.ndarray
 ) -> float:  # pragma: no cover
-    """Entry fraction of a ray into the box of half extents (hx, hy, hz) at the origin (inf: none)."""
-    t0, t1 = -np.inf, np.inf
+    """The fraction at which ``btGjkConvexCast`` reports the ray o + t d (primitive frame)
+    meeting a convex primitive, inf for none (Bullet's ``calcTimeOfImpact``, the cast shape a
+    point): from t = 0 it steps by the distance over the speed toward the shape until within
+    ``GJK_RADIUS``; it misses when a step would go back or past the end, after
+    ``GJK_MAX_ITERATIONS`` steps, when the ray starts inside the core, or when it ends moving
+    away from the shape (the ray grazes it)."""
+    dist, nx, ny, nz, inside = _closest(ox, oy, oz, kind, size)
+    if inside:
+        return np.inf
+    t, last = 0.0, 0.0
+    steps = 0
+    while dist > GJK_RADIUS:
+        steps += 1
+        if steps > GJK_MAX_ITERATIONS:
+            return np.inf
+        speed = dx * nx + dy * ny + dz * nz
+        if speed == 0.0:
+            return np.inf
+        t -= dist / speed
+        if t > 1.0 or t < 0.0 or t <= last:
+            return np.inf
+        last = t
+        dist, nx, ny, nz, inside = _closest(ox + t * dx, oy + t * dy, oz + t * dz, kind, size)
+        if inside:
+            return np.inf
+        if dist < 0.0:
+            return t
+    if nx * dx + ny * dy + nz * dz >= 0.0:
+        return np.inf
+    return t
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _meets_box(
+    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, hx: float, hy: float, hz: float
+) -> bool:  # pragma: no cover
+    """Whether the segment from o to o + d meets the box of half extents (hx, hy, hz) at the
+    origin, a start inside it included (Bullet's ray-box test of its broadphase)."""
+    t0, t1 = 0.0, 1.0
     for axis in range(3):
         o = ox if axis == 0 else (oy if axis == 1 else oz)
         d = dx if axis == 0 else (dy if axis == 1 else dz)
         h = hx if axis == 0 else (hy if axis == 1 else hz)
         if abs(d) < _EPS:
             if o < -h or o > h:
-                return np.inf
+                return False
         else:
             a, b = (-h - o) / d, (h - o) / d
             if a > b:
                 a, b = b, a
-            t0 = max(t0, a)
-            t1 = min(t1, b)
+            t0, t1 = max(t0, a), min(t1, b)
             if t0 > t1:
-                return np.inf
-    return t0 if t0 >= 0.0 else np.inf
-
-
-@numba.njit(cache=True, nogil=True)
-def _box(
-    ox: float, oy: float, oz: float, dx: float, dy: float, dz: float, size: np.ndarray
-) -> float:  # pragma: no cover
-    """Entry fraction into a box of half extents ``size[:3]`` whose edges and corners are
-    rounded by its collision margin ``size[3]`` (as Bullet's rays see a box: the box shrunk by
-    the margin, grown by a sphere of it)."""
-    hx, hy, hz, m = size[0], size[1], size[2], size[3]
-    t = _slab(ox, oy, oz, dx, dy, dz, hx, hy, hz)
-    if t == np.inf or m <= 0.0:
-        return t
-    px, py, pz = ox + t * dx, oy + t * dy, oz + t * dz
-    beyond = (abs(px) > hx - m) + (abs(py) > hy - m) + (abs(pz) > hz - m)
-    if beyond <= 1:
-        return t  # met on a face
-    # near an edge or a corner: the first of the pieces whose union is the rounded box
-    ix, iy, iz = hx - m, hy - m, hz - m
-    best = min(
-        _slab(ox, oy, oz, dx, dy, dz, hx, iy, iz),
-        _slab(ox, oy, oz, dx, dy, dz, ix, hy, iz),
-        _slab(ox, oy, oz, dx, dy, dz, ix, iy, hz),
-    )
-    for sa in (-1.0, 1.0):
-        for sb in (-1.0, 1.0):
-            best = min(best, _cylinder(oy - sa * iy, oz - sb * iz, ox, dy, dz, dx, m, ix))  # along x
-            best = min(best, _cylinder(ox - sa * ix, oz - sb * iz, oy, dx, dz, dy, m, iy))  # along y
-            best = min(best, _cylinder(ox - sa * ix, oy - sb * iy, oz, dx, dy, dz, m, iz))  # along z
-            for sc in (-1.0, 1.0):
-                best = min(best, _sphere(ox - sa * ix, oy - sb * iy, oz - sc * iz, dx, dy, dz, m))
-    return best
+                return False
+    return True
 
 
 @numba.njit(cache=True, nogil=True)
@@ -221,13 +274,15 @@ def _cast(
     n_frames: int,
 ) -> tuple[int, float]:  # pragma: no cover - compiled
     """(first primitive met, fraction) of one ray from s to e; (-1, 1.0) for none. ``scene``:
-    (prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres,
-    frame_radii), as :func:`first_hits` describes them, and each primitive's world height
-    range (:func:`z_extents`; a primitive the ray passes wholly above or below is skipped);
-    the ray is tested against the frames ``frames[:n_frames]``, in that order (all of them, or
-    those :func:`_candidates` kept)."""
+    the placed scene of :func:`_scene`; the ray is tested against the frames
+    ``frames[:n_frames]``, in that order (all of them, or those :func:`_candidates` kept): a
+    frame whose bounding sphere it passes, then whose world box it meets; in a compound frame
+    a primitive whose own box in the frame it meets; a primitive it passes wholly above or
+    below, or beyond its bounding sphere, is skipped (each sphere and height range widened by
+    ``GJK_RADIUS``, the nearest a ray passes a shape it is reported to meet)."""
     prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii = scene[:8]
     prim_zlo, prim_zhi = scene[8], scene[9]
+    frame_pos, frame_rot, box_centres, box_halves, frame_compound, prim_box = scene[10:16]
     ray_zlo, ray_zhi = min(sz, ez), max(sz, ez)
     vx, vy, vz = ex - sx, ey - sy, ez - sz
     vv = vx * vx + vy * vy + vz * vz
@@ -238,6 +293,7 @@ def _cast(
             continue
         rad = frame_radii[f]
         if rad < np.inf:
+            rad += GJK_RADIUS
             wx, wy, wz = frame_centres[f, 0] - sx, frame_centres[f, 1] - sy, frame_centres[f, 2] - sz
             proj = (wx * vx + wy * vy + wz * vz) / vv
             along = min(max(proj, 0.0), 1.0)
@@ -246,16 +302,37 @@ def _cast(
                 continue  # the ray passes the frame's bounding sphere
             if proj - rad / np.sqrt(vv) > best:
                 continue  # the sphere lies wholly beyond the nearest hit so far
+        if box_halves[f, 0] < np.inf and not _meets_box(
+            sx - box_centres[f, 0], sy - box_centres[f, 1], sz - box_centres[f, 2], vx, vy, vz,
+            box_halves[f, 0], box_halves[f, 1], box_halves[f, 2],
+        ):  # fmt: skip
+            continue  # the broadphase: the ray misses the body's box
+        compound = frame_compound[f]
+        if compound:  # the ray in the frame, for its children's boxes
+            r = frame_rot[f]
+            qx, qy, qz = sx - frame_pos[f, 0], sy - frame_pos[f, 1], sz - frame_pos[f, 2]
+            fox = r[0, 0] * qx + r[1, 0] * qy + r[2, 0] * qz
+            foy = r[0, 1] * qx + r[1, 1] * qy + r[2, 1] * qz
+            foz = r[0, 2] * qx + r[1, 2] * qy + r[2, 2] * qz
+            fdx = r[0, 0] * vx + r[1, 0] * vy + r[2, 0] * vz
+            fdy = r[0, 1] * vx + r[1, 1] * vy + r[2, 1] * vz
+            fdz = r[0, 2] * vx + r[1, 2] * vy + r[2, 2] * vz
         for k in range(frame_first[f], frame_first[f + 1]):
             if ray_zlo > prim_zhi[k] or ray_zhi < prim_zlo[k]:
                 continue
             cx, cy, cz = sx - centres[k, 0], sy - centres[k, 1], sz - centres[k, 2]
             reach = prim_size[k, 4]
             if reach < np.inf:  # the ray's nearest approach to the primitive's bounding sphere
+                reach += GJK_RADIUS
                 along = min(max(-(cx * vx + cy * vy + cz * vz) / vv, 0.0), 1.0)
                 qx, qy, qz = cx + along * vx, cy + along * vy, cz + along * vz
                 if qx * qx + qy * qy + qz * qz > reach * reach:
                     continue
+            if compound and not _meets_box(
+                fox - prim_box[k, 0], foy - prim_box[k, 1], foz - prim_box[k, 2], fdx, fdy, fdz,
+                prim_box[k, 3], prim_box[k, 4], prim_box[k, 5],
+            ):  # fmt: skip
+                continue  # the compound's own tree: the ray misses the child's box
             m = rotations[k]
             # the ray in the primitive's frame: R^T (start - centre), R^T v
             ox = m[0, 0] * cx + m[1, 0] * cy + m[2, 0] * cz
@@ -265,14 +342,19 @@ def _cast(
             dy = m[0, 1] * vx + m[1, 1] * vy + m[2, 1] * vz
             dz = m[0, 2] * vx + m[1, 2] * vy + m[2, 2] * vz
             kind = prim_kind[k]
-            if kind == BOX:
-                t = _box(ox, oy, oz, dx, dy, dz, prim_size[k])
-            elif kind == SPHERE:
-                t = _sphere(ox, oy, oz, dx, dy, dz, prim_size[k, 0])
-            elif kind == CYLINDER:
-                t = _cylinder(ox, oy, oz, dx, dy, dz, prim_size[k, 0], prim_size[k, 1])
-            else:
+            if kind == PLANE:
                 t = -oz / dz if (oz > 0.0 and dz < 0.0) else np.inf
+            else:
+                size = prim_size[k]
+                if kind == BOX:
+                    ax, ay, az = size[0], size[1], size[2]
+                elif kind == SPHERE:
+                    ax = ay = az = size[0]
+                else:
+                    ax, ay, az = size[0], size[0], size[1]
+                if not _meets_box(ox, oy, oz, dx, dy, dz, ax + GJK_RADIUS, ay + GJK_RADIUS, az + GJK_RADIUS):
+                    continue  # it passes the shape's own box farther than a reported hit can lie
+                t = _advance(ox, oy, oz, dx, dy, dz, kind, size)
             if t <= 1.0 and t < best:
                 best, best_k = t, k
     return best_k, (best if best_k >= 0 else 1.0)
@@ -288,14 +370,22 @@ def _scene(
     frame_owner: np.ndarray,
     frame_centres: np.ndarray,
     frame_radii: np.ndarray,
+    frame_pos: np.ndarray,
+    frame_rot: np.ndarray,
+    box_centres: np.ndarray,
+    box_halves: np.ndarray,
+    frame_compound: np.ndarray,
+    prim_box: np.ndarray,
 ) -> tuple:  # pragma: no cover - compiled
-    """The placed scene as :func:`_cast` reads it: the arguments, then each primitive's world
-    height range (:func:`z_extents`)."""
+    """The placed scene as :func:`_cast` reads it: the primitives, their frames' bounding
+    spheres, each primitive's world height range (:func:`z_extents`), the frames' poses and
+    world boxes, which frames are compounds, and each primitive's box in its frame (centre,
+    then half extents: ``prim_box``, (P, 6))."""
     prim_zlo, prim_zhi = np.empty(prim_kind.shape[0]), np.empty(prim_kind.shape[0])
     z_extents(prim_kind, prim_size, centres, rotations, prim_zlo, prim_zhi)
     return (
         prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
-        prim_zlo, prim_zhi,
+        prim_zlo, prim_zhi, frame_pos, frame_rot, box_centres, box_halves, frame_compound, prim_box,
     )  # fmt: skip
 
 
@@ -312,10 +402,19 @@ def _first_hits(
     frame_owner: np.ndarray,
     frame_centres: np.ndarray,
     frame_radii: np.ndarray,
+    frame_pos: np.ndarray,
+    frame_rot: np.ndarray,
+    box_centres: np.ndarray,
+    box_halves: np.ndarray,
+    frame_compound: np.ndarray,
+    prim_box: np.ndarray,
     hit: np.ndarray,
     fraction: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
-    scene = _scene(prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
+    scene = _scene(
+        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
+        frame_pos, frame_rot, box_centres, box_halves, frame_compound, prim_box,
+    )  # fmt: skip
     every_frame = np.arange(frame_owner.shape[0])
     for r in range(starts.shape[0]):
         hit[r], fraction[r] = _cast(
@@ -341,15 +440,23 @@ def first_hits(
     placed: Placed,
     frame_first: np.ndarray,
     frame_owner: np.ndarray,
+    frame_compound: np.ndarray | None = None,
+    prim_box: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The first primitive each ray meets (-1: none) and the fraction of the ray where.
 
     ``starts`` and ``ends`` are (R, 3); ``lookers`` (R,) the slot of the humanoid casting each
     ray (-1: none), which skips the frames of ``frame_owner`` equal to it. Primitives are
     grouped by frame: frame f holds primitives ``frame_first[f]`` to ``frame_first[f + 1]``.
+    ``frame_compound`` (F,) marks the compound frames, whose primitives are tested only by a
+    ray meeting their own box ``prim_box`` (P, 6: centre and half extents in the frame);
+    default: none.
     """
     hit = np.empty(len(starts), dtype=np.int64)
     fraction = np.empty(len(starts))
+    if frame_compound is None or prim_box is None:
+        frame_compound = np.zeros(len(frame_owner), dtype=bool)
+        prim_box = np.zeros((len(prim_kind), 6))
     if len(starts):
         _first_hits(
             starts,
@@ -363,15 +470,22 @@ def first_hits(
             frame_owner,
             placed.frame_centres,
             placed.frame_radii,
+            placed.frame_positions,
+            placed.frame_rotations,
+            placed.box_centres,
+            placed.box_halves,
+            frame_compound,
+            prim_box,
             hit,
             fraction,
         )
     return hit, fraction
 
 
-_CULL_SLACK = 1e-6
-"""Metres added to every bounding sphere in :func:`_candidates`, so that rounding can only keep
-a frame that exact arithmetic would drop, never the reverse."""
+_CULL_SLACK = GJK_RADIUS + 1e-6
+"""Metres added to every bounding sphere in :func:`_candidates` and to every height range of
+:func:`z_extents`: the nearest a ray passes a shape it is reported to meet, and a little more,
+so that rounding can only keep a frame that exact arithmetic would drop, never the reverse."""
 
 
 @numba.njit(cache=True, nogil=True)
@@ -491,7 +605,7 @@ def z_extents(
             e0, e1, e2 = prim_size[k, 0], prim_size[k, 1], prim_size[k, 2]
         elif kind == SPHERE:
             e0 = e1 = e2 = prim_size[k, 0]
-        else:
+        else:  # a cylinder or a prism: its vertex radius across
             e0 = e1 = prim_size[k, 0]
             e2 = prim_size[k, 1]
         half = abs(rotations[k, 2, 0]) * e0 + abs(rotations[k, 2, 1]) * e1 + abs(rotations[k, 2, 2]) * e2
@@ -562,6 +676,10 @@ def perceive(
     prim_rot: np.ndarray,
     frame_centre: np.ndarray,
     frame_radii: np.ndarray,
+    box_centre: np.ndarray,
+    box_half: np.ndarray,
+    frame_compound: np.ndarray,
+    prim_box: np.ndarray,
     source: np.ndarray,
     offset: np.ndarray,
     positions: np.ndarray,
@@ -623,14 +741,22 @@ def perceive(
     frame_centres = np.empty((n_frames, 3))
     frame_com = np.empty((n_frames, 3))
     frame_quat = np.empty((n_frames, 4))
+    frame_rot = np.empty((n_frames, 3, 3))
+    box_centres, box_halves = np.empty((n_frames, 3)), np.empty((n_frames, 3))
     for f in range(n_frames):
         frame_com[f] = com[frame_rows[f]]
         frame_quat[f] = quat[frame_rows[f]]
-    _place(frame_com, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, centres, rotations, frame_centres)
+    _place(
+        frame_com, frame_quat, prim_frame, prim_pos, prim_rot, frame_centre, box_centre, box_half,
+        centres, rotations, frame_centres, frame_rot, box_centres, box_halves,
+    )  # fmt: skip
     kinematics(com, quat, velocity, source, offset, positions, velocities)
     eye_pos = np.empty((eye_rows.shape[0], 3))
     kinematics(com, quat, velocity, eye_rows, eye_offset, eye_pos, np.empty((eye_rows.shape[0], 3)))
-    scene = _scene(prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii)
+    scene = _scene(
+        prim_kind, prim_size, centres, rotations, frame_first, frame_owner, frame_centres, frame_radii,
+        frame_com, frame_rot, box_centres, box_halves, frame_compound, prim_box,
+    )  # fmt: skip
     n_ring = cos_ring.shape[0]
     limit = move * move
     up_share, side_share, ring_scale, reach_past = geometry[0], geometry[1], geometry[2], geometry[3]

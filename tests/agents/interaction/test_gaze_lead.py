@@ -85,13 +85,15 @@ def leads(seed: int, lead: str) -> list[dict]:
 def test_the_emergent_lead_varies_with_the_movement_and_is_measured_from_the_timeline(seed):
     """With no time in the rule, the measured leads differ from movement to movement (the
     transport's duration, the moving hand's saliency winning now and then) instead of sitting
-    at one value, as the scripted ones do."""
+    at one value, as the scripted ones do (the input's 0.5 s, measured to the tick at 0.525 s)."""
     emergent = [m["lead_s"] for m in leads(seed, "emergent")]
     values = np.array([v for v in emergent if v is not None])
     assert len(emergent) == 8 and len(values) >= 6  # reach and transport of four moves, most on the goal
     assert (values >= 0).all() and np.ptp(values) >= 0.2, values
     scripted = np.array([m["lead_s"] for m in leads(seed, "scripted")], dtype=float)
-    assert np.ptp(scripted) <= 0.05, scripted  # the contrast: the input's lead, to a tick
+    # the contrast: the input's lead, to a tick, on all moves but at most one (where the moving
+    # hand hid the cued goal from the eye for a moment and broke the look)
+    assert np.sum(np.abs(scripted - 0.525) <= 0.026) >= len(scripted) - 1, scripted
 
 
 def test_the_lead_is_the_unbroken_look_and_the_goal_share_counts_every_tick_on_the_goal():
