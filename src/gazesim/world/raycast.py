@@ -286,6 +286,7 @@ def _cast(
     ray_zlo, ray_zhi = min(sz, ez), max(sz, ez)
     vx, vy, vz = ex - sx, ey - sy, ez - sz
     vv = vx * vx + vy * vy + vz * vz
+    length = np.sqrt(vv)
     best, best_k = np.inf, -1
     for i_frame in range(n_frames):
         f = frames[i_frame]
@@ -300,7 +301,7 @@ def _cast(
             px, py, pz = wx - along * vx, wy - along * vy, wz - along * vz
             if px * px + py * py + pz * pz > rad * rad:
                 continue  # the ray passes the frame's bounding sphere
-            if proj - rad / np.sqrt(vv) > best:
+            if proj - rad / length > best:
                 continue  # the sphere lies wholly beyond the nearest hit so far
         if box_halves[f, 0] < np.inf and not _meets_box(
             sx - box_centres[f, 0], sy - box_centres[f, 1], sz - box_centres[f, 2], vx, vy, vz,
@@ -324,7 +325,10 @@ def _cast(
             reach = prim_size[k, 4]
             if reach < np.inf:  # the ray's nearest approach to the primitive's bounding sphere
                 reach += GJK_RADIUS
-                along = min(max(-(cx * vx + cy * vy + cz * vz) / vv, 0.0), 1.0)
+                proj = -(cx * vx + cy * vy + cz * vz) / vv
+                if proj - reach / length > best:
+                    continue  # its bounding sphere lies wholly beyond the nearest hit so far
+                along = min(max(proj, 0.0), 1.0)
                 qx, qy, qz = cx + along * vx, cy + along * vy, cz + along * vz
                 if qx * qx + qy * qy + qz * qz > reach * reach:
                     continue

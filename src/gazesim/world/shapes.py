@@ -155,7 +155,7 @@ def _bounding_sphere(
     """A sphere holding every primitive of a frame (infinite when one is a plane)."""
     if raycast.PLANE in kinds:
         return np.zeros(3), np.inf
-    reach = [float(np.linalg.norm(s[:3])) for s in sizes]
+    reach = [_reach(kind, size) for kind, size in zip(kinds, sizes, strict=True)]
     centre = np.mean(positions, axis=0)
     radius = max(float(np.linalg.norm(q - centre)) + r for q, r in zip(positions, reach))
     return centre, radius
