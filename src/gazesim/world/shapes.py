@@ -35,9 +35,9 @@ class SceneShapes:
     """The primitives of a scene, grouped by the base or link ("frame") that carries them.
 
     Per primitive: ``prim_frame`` (its frame's row), ``prim_kind`` (a
-    :mod:`gazesim.world.raycast` kind), ``prim_size`` (box: half extents and the margin
-    rounding its edges; sphere: radius; cylinder: radius and half length along its local z;
-    then the radius of its bounding sphere), ``prim_pos`` and ``prim_rot``
+    :mod:`gazesim.world.raycast` kind), ``prim_size`` (box: half extents; sphere: radius;
+    cylinder: radius and half length along its local z; prism: vertex radius, half length and
+    sides; then its margin, and the radius of its bounding sphere), ``prim_pos`` and ``prim_rot``
     (its pose in its frame). Per frame: ``frame_uid`` and ``frame_link`` (-1 for a base),
     ``frame_owner`` (the slot of the humanoid whose own eyes see through it, -1 for none:
     a robot sees past its torso, head and arms but not its hands), ``frame_centre`` and
