@@ -156,6 +156,33 @@ def place(
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
+def _half_extents(kind: int, size: np.ndarray) -> tuple[float, float, float]:  # pragma: no cover
+    """A primitive's half extents along its own axes: a box's, a sphere's radius on every axis,
+    a cylinder's or a prism's (vertex) radius across and half length along z."""
+    if kind == BOX:
+        return size[0], size[1], size[2]
+    if kind == SPHERE:
+        return size[0], size[0], size[0]
+    return size[0], size[0], size[1]
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _into(
+    r: np.ndarray, qx: float, qy: float, qz: float, vx: float, vy: float, vz: float
+) -> tuple[float, float, float, float, float, float]:  # pragma: no cover
+    """A ray's start offset q and direction v in the frame whose axes are the columns of ``r``:
+    R^T q, R^T v."""
+    return (
+        r[0, 0] * qx + r[1, 0] * qy + r[2, 0] * qz,
+        r[0, 1] * qx + r[1, 1] * qy + r[2, 1] * qz,
+        r[0, 2] * qx + r[1, 2] * qy + r[2, 2] * qz,
+        r[0, 0] * vx + r[1, 0] * vy + r[2, 0] * vz,
+        r[0, 1] * vx + r[1, 1] * vy + r[2, 1] * vz,
+        r[0, 2] * vx + r[1, 2] * vy + r[2, 2] * vz,
+    )
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
 def _closest(
     px: float, py: float, pz: float, kind: int, size: np.ndarray
 ) -> tuple[float, float, float, float, bool]:  # pragma: no cover
@@ -310,14 +337,9 @@ def _cast(
             continue  # the broadphase: the ray misses the body's box
         compound = frame_compound[f]
         if compound:  # the ray in the frame, for its children's boxes
-            r = frame_rot[f]
-            qx, qy, qz = sx - frame_pos[f, 0], sy - frame_pos[f, 1], sz - frame_pos[f, 2]
-            fox = r[0, 0] * qx + r[1, 0] * qy + r[2, 0] * qz
-            foy = r[0, 1] * qx + r[1, 1] * qy + r[2, 1] * qz
-            foz = r[0, 2] * qx + r[1, 2] * qy + r[2, 2] * qz
-            fdx = r[0, 0] * vx + r[1, 0] * vy + r[2, 0] * vz
-            fdy = r[0, 1] * vx + r[1, 1] * vy + r[2, 1] * vz
-            fdz = r[0, 2] * vx + r[1, 2] * vy + r[2, 2] * vz
+            fox, foy, foz, fdx, fdy, fdz = _into(
+                frame_rot[f], sx - frame_pos[f, 0], sy - frame_pos[f, 1], sz - frame_pos[f, 2], vx, vy, vz
+            )
         for k in range(frame_first[f], frame_first[f + 1]):
             if ray_zlo > prim_zhi[k] or ray_zhi < prim_zlo[k]:
                 continue
@@ -337,25 +359,13 @@ def _cast(
                 prim_box[k, 3], prim_box[k, 4], prim_box[k, 5],
             ):  # fmt: skip
                 continue  # the compound's own tree: the ray misses the child's box
-            m = rotations[k]
-            # the ray in the primitive's frame: R^T (start - centre), R^T v
-            ox = m[0, 0] * cx + m[1, 0] * cy + m[2, 0] * cz
-            oy = m[0, 1] * cx + m[1, 1] * cy + m[2, 1] * cz
-            oz = m[0, 2] * cx + m[1, 2] * cy + m[2, 2] * cz
-            dx = m[0, 0] * vx + m[1, 0] * vy + m[2, 0] * vz
-            dy = m[0, 1] * vx + m[1, 1] * vy + m[2, 1] * vz
-            dz = m[0, 2] * vx + m[1, 2] * vy + m[2, 2] * vz
+            ox, oy, oz, dx, dy, dz = _into(rotations[k], cx, cy, cz, vx, vy, vz)  # the primitive's frame
             kind = prim_kind[k]
             if kind == PLANE:
                 t = -oz / dz if (oz > 0.0 and dz < 0.0) else np.inf
             else:
                 size = prim_size[k]
-                if kind == BOX:
-                    ax, ay, az = size[0], size[1], size[2]
-                elif kind == SPHERE:
-                    ax = ay = az = size[0]
-                else:
-                    ax, ay, az = size[0], size[0], size[1]
+                ax, ay, az = _half_extents(kind, size)
                 if not _meets_box(ox, oy, oz, dx, dy, dz, ax + GJK_RADIUS, ay + GJK_RADIUS, az + GJK_RADIUS):
                     continue  # it passes the shape's own box farther than a reported hit can lie
                 t = _advance(ox, oy, oz, dx, dy, dz, kind, size)
@@ -597,21 +607,14 @@ def z_extents(
     zhi: np.ndarray,
 ) -> None:  # pragma: no cover - compiled
     """Each placed primitive's world height range: its centre's height -/+ the vertical half
-    extent of its local bounding box (a box's half extents, a sphere's radius on every axis, a
-    cylinder's radius across and half length along z), widened by ``_CULL_SLACK``; a plane's
-    is unbounded."""
+    extent of its local bounding box (:func:`_half_extents`), widened by ``_CULL_SLACK``; a
+    plane's is unbounded."""
     for k in range(prim_kind.shape[0]):
         kind = prim_kind[k]
         if kind == PLANE:
             zlo[k], zhi[k] = -np.inf, np.inf
             continue
-        if kind == BOX:
-            e0, e1, e2 = prim_size[k, 0], prim_size[k, 1], prim_size[k, 2]
-        elif kind == SPHERE:
-            e0 = e1 = e2 = prim_size[k, 0]
-        else:  # a cylinder or a prism: its vertex radius across
-            e0 = e1 = prim_size[k, 0]
-            e2 = prim_size[k, 1]
+        e0, e1, e2 = _half_extents(kind, prim_size[k])
         half = abs(rotations[k, 2, 0]) * e0 + abs(rotations[k, 2, 1]) * e1 + abs(rotations[k, 2, 2]) * e2
         zlo[k] = centres[k, 2] - half - _CULL_SLACK
         zhi[k] = centres[k, 2] + half + _CULL_SLACK

@@ -111,14 +111,11 @@ def _primitive(client: int, uid: int, link: int, data: tuple) -> tuple[int, np.n
 
 
 def _extent(kind: int, size: np.ndarray) -> np.ndarray:
-    """A primitive's half extents along its own axes (its box in its own frame)."""
-    if kind == raycast.BOX:
-        return np.asarray(size[:3], dtype=float)
-    if kind == raycast.SPHERE:
-        return np.full(3, float(size[0]))
-    if kind in (raycast.CYLINDER, raycast.PRISM):
-        return np.array([size[0], size[0], size[1]], dtype=float)
-    return np.full(3, np.inf)
+    """A primitive's half extents along its own axes (its box in its own frame; a plane's is
+    unbounded), as the ray pass reads them (:func:`raycast._half_extents`)."""
+    if kind == raycast.PLANE:
+        return np.full(3, np.inf)
+    return np.array(raycast._half_extents(kind, np.asarray(size, dtype=float)), dtype=float)
 
 
 def _frame_box(
